@@ -1,0 +1,184 @@
+/* clip.c - primitive assembly, clipping and culling.
+ *
+ * Consumes: transformed vertices (vertex.c) and the draw's primitive type and indices.
+ * Produces: triangles for setup.c (solid fill), or lines and points for lines.c.
+ * Triangles inside the guard band go straight to setup; the rest are clipped in homogeneous
+ * clip space (Sutherland-Hodgman in double) against the near and far planes, w > 0 and the
+ * guard-band planes. Each cut is computed from the inside vertex toward the outside one, so
+ * two triangles sharing an edge cut it at the same point and stay watertight.
+ */
+#include "internal.h"
+
+struct cvert {
+    struct pvert p;
+    int fresh;              /* made by a cut: needs projection */
+    float v[MAXV];
+};
+
+static uint32_t read_index(const struct d3d9emu_draw *draw, uint32_t k)
+{
+    if (draw->index_size == 2) return ((const uint16_t *)draw->indices)[k];
+    return ((const uint32_t *)draw->indices)[k];
+}
+
+/* Vertex number of the k-th vertex of the draw, relative to the first transformed vertex. */
+static inline uint32_t local_vertex(const struct d3d9emu_draw *draw, uint32_t k, uint32_t first)
+{
+    if (draw->index_size == 0) return draw->first_vertex + k - first;
+    return (uint32_t)((int64_t)draw->base_vertex + read_index(draw, k) - first);
+}
+
+static int clip_polygon(const struct derived *d, uint32_t planes, struct cvert *poly, int n,
+                        struct cvert *scratch)
+{
+    const int nv = d->nv;
+    struct cvert *src = poly, *dst = scratch;
+    for (int pl = 0; pl < CLIP_PLANES; pl++) {
+        if (!(planes & (1u << pl))) continue;
+        int m = 0;
+        for (int i = 0; i < n; i++) {
+            const struct cvert *a = &src[i], *b = &src[(i + 1) % n];
+            double da = plane_distance(d, pl, a->p.clip), db = plane_distance(d, pl, b->p.clip);
+            if (da >= 0.0) dst[m++] = *a;
+            if ((da >= 0.0) != (db >= 0.0)) {
+                const struct cvert *in = da >= 0.0 ? a : b, *out = da >= 0.0 ? b : a;
+                double di = da >= 0.0 ? da : db, dout = da >= 0.0 ? db : da;
+                double t = di / (di - dout);
+                struct cvert *c = &dst[m++];
+                for (int j = 0; j < 4; j++) c->p.clip[j] = in->p.clip[j] + t * (out->p.clip[j] - in->p.clip[j]);
+                for (int j = 0; j < nv; j++)
+                    c->v[j] = (float)((double)in->v[j] + t * ((double)out->v[j] - (double)in->v[j]));
+                c->p.psize = in->p.psize;
+                c->p.code = 0;
+                c->fresh = 1;
+            }
+        }
+        n = m;
+        struct cvert *tmp = src; src = dst; dst = tmp;
+        if (n < 3) return 0;
+    }
+    if (src != poly) memcpy(poly, src, (size_t)n * sizeof(*poly));
+    return n;
+}
+
+static int culled(const struct derived *d, int64_t area)
+{
+    if (area == 0) return 1;
+    if (d->cull == D3DCULL_CW) return area > 0;
+    if (d->cull == D3DCULL_CCW) return area < 0;
+    return 0;
+}
+
+static int64_t snapped_area(const struct pvert *a, const struct pvert *b, const struct pvert *c)
+{
+    int64_t x0 = snap(a->sx), y0 = snap(a->sy), x1 = snap(b->sx), y1 = snap(b->sy);
+    int64_t x2 = snap(c->sx), y2 = snap(c->sy);
+    return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+}
+
+/* Wireframe and point fill: the triangle's own edges or vertices, after culling. */
+static void draw_outline(struct context *ctx, const struct pvert *v[3], const float *var[3],
+                         const float *provoking)
+{
+    if (ctx->d.fill == D3DFILL_POINT) {
+        for (int i = 0; i < 3; i++) draw_point(ctx, v[i], ctx->d.fs.flat ? provoking : var[i]);
+        return;
+    }
+    for (int i = 0; i < 3; i++) {
+        int j = (i + 1) % 3;
+        draw_line(ctx, v[i], v[j], var[i], var[j], ctx->d.fs.flat ? provoking : NULL);
+    }
+}
+
+static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
+{
+    const struct derived *d = &ctx->d;
+    const int nv = d->nv;
+    const struct pvert *v[3] = {&ctx->pv[i0], &ctx->pv[i1], &ctx->pv[i2]};
+    const float *var[3] = {ctx->vary + (size_t)i0 * nv, ctx->vary + (size_t)i1 * nv,
+                           ctx->vary + (size_t)i2 * nv};
+    uint32_t c0 = v[0]->code, c1 = v[1]->code, c2 = v[2]->code;
+    ctx->stats.triangles++;
+    if ((c0 | c1 | c2) & CLIP_INVALID) return;
+    if (c0 & c1 & c2) return;                    /* all outside one plane */
+    const float *provoking = var[0];
+
+    if ((c0 | c1 | c2) == 0) {
+        if (d->fill == D3DFILL_SOLID) {
+            setup_and_raster(ctx, v, var, provoking, 0);
+        } else if (!culled(d, snapped_area(v[0], v[1], v[2]))) {
+            draw_outline(ctx, v, var, provoking);
+        }
+        return;
+    }
+
+    ctx->stats.triangles_clipped++;
+    struct cvert poly[CLIP_PLANES + 4], scratch[CLIP_PLANES + 4];
+    for (int i = 0; i < 3; i++) {
+        poly[i].p = *v[i];
+        poly[i].fresh = 0;
+        memcpy(poly[i].v, var[i], (size_t)nv * sizeof(float));
+    }
+    int n = clip_polygon(d, c0 | c1 | c2, poly, 3, scratch);
+    if (n < 3) return;
+    for (int i = 0; i < n; i++)
+        if (poly[i].fresh) project_vertex(d, &poly[i].p);
+    /* Orientation of the whole clipped polygon: the exact sum of its fan's snapped areas. */
+    int64_t area = 0;
+    for (int i = 1; i + 1 < n; i++) area += snapped_area(&poly[0].p, &poly[i].p, &poly[i + 1].p);
+    if (culled(d, area)) return;
+    if (d->fill != D3DFILL_SOLID) {
+        draw_outline(ctx, v, var, provoking);    /* lines.c clips each original edge */
+        return;
+    }
+    for (int i = 1; i + 1 < n; i++) {
+        const struct pvert *t[3] = {&poly[0].p, &poly[i].p, &poly[i + 1].p};
+        const float *tv[3] = {poly[0].v, poly[i].v, poly[i + 1].v};
+        setup_and_raster(ctx, t, tv, provoking, area > 0 ? 1 : -1);
+    }
+}
+
+void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first)
+{
+    const uint32_t n = draw->primitive_count;
+    const int nv = ctx->d.nv;
+    switch (draw->primitive_type) {
+    case D3DPT_TRIANGLELIST:
+        for (uint32_t k = 0; k < n; k++)
+            triangle(ctx, local_vertex(draw, 3 * k, first), local_vertex(draw, 3 * k + 1, first),
+                     local_vertex(draw, 3 * k + 2, first));
+        break;
+    case D3DPT_TRIANGLESTRIP:
+        /* odd triangles are (k, k+2, k+1) so the whole strip keeps one winding (§7.1) */
+        for (uint32_t k = 0; k < n; k++) {
+            uint32_t a = local_vertex(draw, k, first), b = local_vertex(draw, k + 1, first);
+            uint32_t c = local_vertex(draw, k + 2, first);
+            if (k & 1) triangle(ctx, a, c, b);
+            else triangle(ctx, a, b, c);
+        }
+        break;
+    case D3DPT_TRIANGLEFAN:
+        /* (k+1, k+2, 0): the first vertex, which flat shading uses, is k+1 (§2.3) */
+        for (uint32_t k = 0; k < n; k++)
+            triangle(ctx, local_vertex(draw, k + 1, first), local_vertex(draw, k + 2, first),
+                     local_vertex(draw, 0, first));
+        break;
+    case D3DPT_LINELIST:
+    case D3DPT_LINESTRIP:
+        for (uint32_t k = 0; k < n; k++) {
+            uint32_t ka = draw->primitive_type == D3DPT_LINELIST ? 2 * k : k;
+            uint32_t a = local_vertex(draw, ka, first), b = local_vertex(draw, ka + 1, first);
+            const float *va = ctx->vary + (size_t)a * nv, *vb = ctx->vary + (size_t)b * nv;
+            draw_line(ctx, &ctx->pv[a], &ctx->pv[b], va, vb, ctx->d.fs.flat ? va : NULL);
+        }
+        break;
+    case D3DPT_POINTLIST:
+        for (uint32_t k = 0; k < n; k++) {
+            uint32_t a = local_vertex(draw, k, first);
+            draw_point(ctx, &ctx->pv[a], ctx->vary + (size_t)a * nv);
+        }
+        break;
+    default:
+        break;
+    }
+}

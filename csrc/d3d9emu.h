@@ -1,0 +1,128 @@
+/* d3d9emu.h - the C interface the Python layer sees through cffi.
+ *
+ * Python owns the object model and validates every call; C owns the draw path. The device
+ * state lives in a struct d3d9emu_state that Python writes field by field (setters are
+ * validate -> store), and a draw is one struct d3d9emu_draw handed to d3d9emu_draw().
+ * Like d3d9types.h this file is also a cffi cdef: plain #defines and declarations only.
+ */
+#ifndef D3D9EMU_H
+#define D3D9EMU_H
+#include "d3d9types.h"
+
+/* Emulator limits (reported honestly through D3DCAPS9). */
+#define D3D9EMU_MAX_STREAMS 16
+#define D3D9EMU_MAX_LIGHTS 8
+#define D3D9EMU_MAX_TARGET_SIZE 8192
+#define D3D9EMU_GUARD_BAND 16384
+#define D3D9EMU_SUBPIXEL_BITS 8
+#define D3D9EMU_MAX_PRIMITIVES 16777215
+#define D3D9EMU_MAX_VERTEX_INDEX 16777215
+#define D3D9EMU_MAX_STREAM_STRIDE 508
+#define D3D9EMU_MAX_POINT_SIZE 256
+#define D3D9EMU_MAX_VARYINGS 32
+
+/* state.options bits */
+#define D3D9EMU_OPT_FORCE_GENERIC 0x1
+
+/* Where a draw writes. Python keeps the numpy arrays behind these pointers alive. */
+struct d3d9emu_target {
+    uint8_t *color;
+    int32_t color_pitch;
+    uint32_t color_format;
+    uint32_t width;
+    uint32_t height;
+    uint8_t *depth;
+    int32_t depth_pitch;
+    uint32_t depth_format;   /* D3DFMT_UNKNOWN when no depth-stencil surface is bound */
+    uint32_t depth_width;
+    uint32_t depth_height;
+};
+
+/* The device state a draw reads. rs[] is indexed by D3DRS_*; lights[] holds the first
+ * num_lights enabled lights in index order (D3D9 uses at most 8, see the spec digest §3.7). */
+struct d3d9emu_state {
+    uint32_t rs[256];
+    D3DMATRIX world;
+    D3DMATRIX view;
+    D3DMATRIX projection;
+    D3DVIEWPORT9 viewport;
+    RECT scissor;
+    D3DMATERIAL9 material;
+    uint32_t num_lights;
+    D3DLIGHT9 lights[8];
+    struct d3d9emu_target target;
+    uint32_t options;
+};
+
+/* A vertex declaration, classified once at creation: for each input the fixed-function
+ * pipeline reads, the index of the element that feeds it, or -1. */
+struct d3d9emu_vdecl {
+    uint32_t num_elements;
+    D3DVERTEXELEMENT9 elements[64];
+    int32_t position;          /* POSITION0 or POSITIONT0 */
+    uint32_t pretransformed;   /* 1 when position is POSITIONT (XYZRHW) */
+    int32_t normal;
+    int32_t psize;
+    int32_t color[2];
+    int32_t texcoord[8];
+};
+
+struct d3d9emu_stream {
+    const uint8_t *data;       /* already advanced by the stream offset */
+    uint32_t stride;
+    uint32_t size;             /* bytes readable from data */
+};
+
+/* One draw. Vertex j of a non-indexed draw is vertex number first_vertex + j; index k of an
+ * indexed draw names vertex number base_vertex + indices[k]. Every vertex number the draw
+ * fetches must lie in [0, vertex_limit): Python derives the limit from the stream sizes, and
+ * C checks every index against it before it reads a vertex. */
+struct d3d9emu_draw {
+    uint32_t primitive_type;
+    uint32_t primitive_count;
+    uint32_t first_vertex;
+    int32_t base_vertex;
+    uint32_t vertex_limit;
+    uint32_t index_size;       /* 0: not indexed; 2 or 4 bytes */
+    const void *indices;       /* already advanced to the first index of the draw */
+    const struct d3d9emu_vdecl *decl;
+    struct d3d9emu_stream streams[16];
+};
+
+/* Why the last call failed, for the Python error message. */
+struct d3d9emu_error {
+    int64_t index_position;    /* position in the index list of the bad index, or -1 */
+    int64_t vertex;            /* the vertex number it named */
+};
+
+/* Counters since the context was created (benchmarks read them). */
+struct d3d9emu_stats {
+    uint64_t draws;
+    uint64_t vertices;
+    uint64_t triangles;        /* assembled */
+    uint64_t triangles_clipped;
+    uint64_t triangles_rasterized;
+    uint64_t fragments;        /* pixels that reached the depth test */
+    uint64_t fast_spans;
+    uint64_t generic_spans;
+};
+
+/* Output of d3d9emu_process_vertices: one record per vertex. */
+struct d3d9emu_processed_vertex {
+    float x; float y; float z; float rhw;
+    float diffuse[4];
+    float specular[4];
+};
+
+struct d3d9emu_context;
+
+struct d3d9emu_context *d3d9emu_context_new(void);
+void d3d9emu_context_free(struct d3d9emu_context *ctx);
+struct d3d9emu_state *d3d9emu_context_state(struct d3d9emu_context *ctx);
+struct d3d9emu_stats *d3d9emu_context_stats(struct d3d9emu_context *ctx);
+const struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *ctx);
+HRESULT d3d9emu_draw(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw);
+HRESULT d3d9emu_process_vertices(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw,
+                                 uint32_t count, struct d3d9emu_processed_vertex *out);
+
+#endif

@@ -1,0 +1,223 @@
+/* internal.h - structures shared by the pipeline stages; not seen by Python.
+ *
+ * A draw runs: fetch (fetch.c) -> transform & light (vertex.c, light.c) -> assemble, clip,
+ * cull (clip.c) -> setup and row traversal (setup.c) -> fragment batches (fragment.c), with
+ * lines and points in lines.c. Everything a stage needs is reached through the context
+ * pointer; there is no global state.
+ */
+#ifndef D3D9EMU_INTERNAL_H
+#define D3D9EMU_INTERNAL_H
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include "d3d9emu.h"
+
+#define SUBPIX (1 << D3D9EMU_SUBPIXEL_BITS)   /* fixed-point units per pixel */
+#define HALF_SUBPIX (SUBPIX / 2)
+#define BATCH 64                               /* fragments per batch */
+#define MAXV D3D9EMU_MAX_VARYINGS
+
+/* Varying slots: diffuse rgba, then specular rgba when the draw needs it, then extras. */
+#define VARY_DIFFUSE 0
+#define VARY_SPECULAR 4
+
+/* Clip-code bits: which plane of the clip volume a vertex is outside of. */
+#define CLIP_NEAR 0x01    /* z < 0 */
+#define CLIP_FAR 0x02     /* z > w */
+#define CLIP_LEFT 0x04    /* beyond the guard band, x */
+#define CLIP_RIGHT 0x08
+#define CLIP_BOTTOM 0x10  /* beyond the guard band, y */
+#define CLIP_TOP 0x20
+#define CLIP_W 0x40       /* w below the smallest positive w */
+#define CLIP_PLANES 7
+#define CLIP_INVALID 0x80 /* NaN or infinite: primitives using it are dropped */
+
+#define W_EPSILON 1e-300
+
+/* A transformed vertex. sx, sy, sz, rhw are valid when code == 0. */
+struct pvert {
+    double clip[4];
+    double sx, sy;
+    float sz, rhw;
+    float psize;
+    uint32_t code;
+};
+
+/* Inputs decoded from the streams, one float4 per vertex and input. */
+struct fetched {
+    float (*pos)[4];
+    float (*normal)[4];
+    float (*color0)[4];
+    float (*color1)[4];
+    float *psize;
+};
+
+/* Depth formats by storage class. */
+enum depth_class { DEPTH_NONE, DEPTH_16, DEPTH_24, DEPTH_32, DEPTH_32F };
+
+/* What the fragment stage does, derived from the render states at each draw. */
+struct frag_state {
+    int ztest, zwrite, zfunc;
+    int dclass;
+    double zscale;              /* 2^bits - 1 of the depth format */
+    int alphatest, alphafunc, alpharef;
+    int blend, sep_alpha;
+    int srcblend, destblend, blendop;
+    int srcblend_a, destblend_a, blendop_a;
+    float blendfactor[4];
+    uint32_t writemask;         /* D3DCOLORWRITEENABLE_* bits */
+    uint32_t keep_mask;         /* bits of the destination pixel the colour mask preserves */
+    int dest_has_alpha;
+    int flat;
+    int specular;               /* add the specular varying */
+};
+
+/* Derived per draw. */
+struct derived {
+    double wvp[4][4];
+    float wv[4][4];
+    float normal_matrix[3][3];
+    double vx, vy, vw, vh;       /* viewport */
+    float minz, maxz;
+    double gb_xlo, gb_xhi, gb_ylo, gb_yhi;   /* guard band in NDC */
+    int rx0, ry0, rx1, ry1;      /* raster rectangle, half-open */
+    int nv;                      /* varyings per vertex */
+    int lit;
+    int cull;                    /* D3DCULL_* */
+    int fill;                    /* D3DFILL_* */
+    int last_pixel;
+    float point_size, point_min, point_max;
+    struct frag_state fs;
+};
+
+/* Plane equation walker for one edge: for each row, the bound floor(n / d) on x. */
+struct edge {
+    int kind;                    /* EDGE_UPPER: x <= q; EDGE_LOWER: x >= q; EDGE_FLAT: row test */
+    int64_t q, r, d, qs, rs;     /* quotient, remainder, divisor, steps per row */
+    int64_t n, dn;               /* EDGE_FLAT: row covered while n >= 0 */
+};
+enum { EDGE_UPPER, EDGE_LOWER, EDGE_FLAT };
+
+/* A triangle ready for traversal. Interpolation origin is vertex 0, in pixel units. */
+struct tri {
+    struct edge e[3];
+    int y0, y1;                  /* rows to visit, inclusive */
+    double ox, oy;
+    double z0, dzdx, dzdy;
+    float iw0, diwdx, diwdy;     /* 1/w */
+    int persp;                   /* 0 when 1/w is the same at the three vertices */
+    float a0[MAXV], dadx[MAXV], dady[MAXV];   /* varyings (times 1/w when persp) */
+    float flat[8];               /* provoking-vertex colours for D3DSHADE_FLAT */
+};
+
+struct context;
+typedef void (*span_fn)(struct context *ctx, const struct tri *t, int y, int xl, int xr);
+
+struct context {
+    struct d3d9emu_state state;
+    struct d3d9emu_stats stats;
+    struct d3d9emu_error error;
+    struct derived d;
+    span_fn span;
+    /* scratch, grown on demand */
+    struct pvert *pv;
+    float *vary;
+    size_t cap_vertices;
+    struct fetched in;
+    void *in_block;
+    size_t cap_in;
+};
+
+/* context.c */
+int ctx_reserve_vertices(struct context *ctx, size_t n);
+
+/* fetch.c */
+void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n);
+
+/* vertex.c */
+void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl);
+void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n);
+
+/* light.c */
+void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n,
+                    float *vary, int nv);
+
+/* clip.c */
+void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);
+
+/* setup.c */
+void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float *var[3],
+                      const float *provoking, int64_t expect_sign);
+
+/* fragment.c */
+span_fn choose_span(struct context *ctx);
+void fragment_single(struct context *ctx, int x, int y, double z, float rhw, const float *var);
+
+/* lines.c */
+void draw_line(struct context *ctx, const struct pvert *a, const struct pvert *b,
+               const float *va, const float *vb, const float *provoking);
+void draw_point(struct context *ctx, const struct pvert *p, const float *var);
+
+/* helpers */
+static inline int64_t floordiv64(int64_t n, int64_t d)   /* d > 0 */
+{
+    int64_t q = n / d;
+    if ((n % d) < 0) q--;
+    return q;
+}
+
+/* Project a clip-space vertex to the screen. The operation order is part of the contract
+ * with the reference device (d3d9emu/ref), which repeats it in float64 to snap identically. */
+static inline void project_vertex(const struct derived *d, struct pvert *p)
+{
+    double w = p->clip[3];
+    p->sx = d->vx + (1.0 + p->clip[0] / w) * (d->vw * 0.5);
+    p->sy = d->vy + (1.0 - p->clip[1] / w) * (d->vh * 0.5);
+    p->sz = (float)((double)d->minz + (p->clip[2] / w) * ((double)d->maxz - (double)d->minz));
+    p->rhw = (float)(1.0 / w);
+}
+
+/* Signed distance of a clip-space point to clip plane i (negative = outside). The clip codes
+ * of vertex.c and the plane cuts of clip.c both use this, so they always agree. */
+static inline double plane_distance(const struct derived *d, int i, const double c[4])
+{
+    switch (i) {
+    case 0: return c[2];                     /* near: z >= 0 */
+    case 1: return c[3] - c[2];              /* far: z <= w */
+    case 2: return c[0] - d->gb_xlo * c[3];
+    case 3: return d->gb_xhi * c[3] - c[0];
+    case 4: return c[1] - d->gb_ylo * c[3];
+    case 5: return d->gb_yhi * c[3] - c[1];
+    default: return c[3] - W_EPSILON;        /* w > 0 */
+    }
+}
+
+static inline uint32_t clip_code(const struct derived *d, const double c[4])
+{
+    if (!(isfinite(c[0]) && isfinite(c[1]) && isfinite(c[2]) && isfinite(c[3]))) return CLIP_INVALID;
+    uint32_t code = 0;
+    for (int i = 0; i < CLIP_PLANES; i++)
+        if (plane_distance(d, i, c) < 0.0) code |= 1u << i;
+    return code;
+}
+
+/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. */
+static inline float sat(float x)
+{
+    return fminf(fmaxf(x, 0.0f), 1.0f);
+}
+
+static inline float state_float(const struct d3d9emu_state *s, int rs)
+{
+    float f;
+    memcpy(&f, &s->rs[rs], 4);
+    return f;
+}
+
+static inline int64_t snap(double s)
+{
+    return (int64_t)floor(s * (double)SUBPIX + 0.5);
+}
+
+#endif

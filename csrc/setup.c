@@ -1,0 +1,153 @@
+/* setup.c - triangle setup on fixed-point coordinates and row traversal.
+ *
+ * Consumes: three projected vertices and their varyings. Produces: calls of the chosen span
+ * function, one per covered row, with the exact first and last covered pixel.
+ * Positions snap to 1/SUBPIX pixel. Each edge a->b has the exact integer edge function
+ * E(p) = dx (py - ay) - dy (px - ax), positive inside a clockwise (y-down) triangle; a pixel
+ * centre (integer coordinates, D3D9 convention) is covered when E > 0 on all three edges,
+ * or E == 0 on a top or left edge (the top-left rule). Per row, each edge bounds x by
+ * floor(n / d); n advances by a constant per row, so the bound is stepped with a quotient
+ * and remainder instead of a division.
+ */
+#include "internal.h"
+
+static void edge_init(struct edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by, int row0)
+{
+    int64_t dx = bx - ax, dy = by - ay;
+    int top_left = dy < 0 || (dy == 0 && dx > 0);
+    int64_t k = dx * ((int64_t)row0 * SUBPIX - ay) + dy * ax - (top_left ? 0 : 1);
+    int64_t step = dx * SUBPIX;
+    /* covered iff SUBPIX * dy * x <= k */
+    if (dy == 0) {
+        e->kind = EDGE_FLAT;
+        e->n = k;
+        e->dn = step;
+        return;
+    }
+    int64_t n;
+    if (dy > 0) {
+        e->kind = EDGE_UPPER;
+        e->d = dy * SUBPIX;
+        n = k;
+    } else {
+        e->kind = EDGE_LOWER;               /* x >= ceil(-k / d) = floor((-k + d - 1) / d) */
+        e->d = -dy * SUBPIX;
+        n = -k + e->d - 1;
+        step = -step;
+    }
+    e->q = floordiv64(n, e->d);
+    e->r = n - e->q * e->d;
+    e->qs = floordiv64(step, e->d);
+    e->rs = step - e->qs * e->d;
+}
+
+static inline void edge_step(struct edge *e)
+{
+    if (e->kind == EDGE_FLAT) {
+        e->n += e->dn;
+        return;
+    }
+    e->q += e->qs;
+    e->r += e->rs;
+    if (e->r >= e->d) {
+        e->r -= e->d;
+        e->q++;
+    }
+}
+
+static inline int64_t min64(int64_t a, int64_t b) { return a < b ? a : b; }
+static inline int64_t max64(int64_t a, int64_t b) { return a > b ? a : b; }
+
+void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float *var[3],
+                      const float *provoking, int64_t expect_sign)
+{
+    const struct derived *d = &ctx->d;
+    int64_t X[3], Y[3];
+    for (int i = 0; i < 3; i++) {
+        X[i] = snap(v[i]->sx);
+        Y[i] = snap(v[i]->sy);
+    }
+    int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    if (area == 0) return;
+    if (expect_sign == 0) {
+        if (d->cull == D3DCULL_CW && area > 0) return;
+        if (d->cull == D3DCULL_CCW && area < 0) return;
+    } else if ((area > 0) != (expect_sign > 0)) {
+        return;     /* a sliver of a clipped polygon that snapping turned over */
+    }
+    int o1 = 1, o2 = 2;
+    if (area < 0) {             /* traverse everything as clockwise */
+        o1 = 2; o2 = 1;
+        area = -area;
+    }
+    const int order[3] = {0, o1, o2};
+
+    int64_t ymin = min64(Y[0], min64(Y[1], Y[2])), ymax = max64(Y[0], max64(Y[1], Y[2]));
+    int64_t xmin = min64(X[0], min64(X[1], X[2])), xmax = max64(X[0], max64(X[1], X[2]));
+    int64_t row0 = max64(floordiv64(ymin + SUBPIX - 1, SUBPIX), d->ry0);
+    int64_t row1 = min64(floordiv64(ymax, SUBPIX), d->ry1 - 1);
+    int64_t col0 = max64(floordiv64(xmin + SUBPIX - 1, SUBPIX), d->rx0);
+    int64_t col1 = min64(floordiv64(xmax, SUBPIX), d->rx1 - 1);
+    if (row0 > row1 || col0 > col1) return;
+
+    struct tri t;
+    for (int i = 0; i < 3; i++) {
+        int a = order[i], b = order[(i + 1) % 3];
+        edge_init(&t.e[i], X[a], Y[a], X[b], Y[b], (int)row0);
+    }
+
+    /* Plane equations for depth, 1/w and the varyings, from the snapped positions. */
+    const struct pvert *p0 = v[order[0]], *p1 = v[order[1]], *p2 = v[order[2]];
+    const float *v0 = var[order[0]], *v1 = var[order[1]], *v2 = var[order[2]];
+    double x0 = X[order[0]] / (double)SUBPIX, y0 = Y[order[0]] / (double)SUBPIX;
+    double ex1 = X[order[1]] / (double)SUBPIX - x0, ey1 = Y[order[1]] / (double)SUBPIX - y0;
+    double ex2 = X[order[2]] / (double)SUBPIX - x0, ey2 = Y[order[2]] / (double)SUBPIX - y0;
+    double ia = (double)(SUBPIX * SUBPIX) / (double)area;
+    t.ox = x0;
+    t.oy = y0;
+#define PLANE(a0, a1, a2, A, DX, DY)                                   \
+    do {                                                               \
+        double d1 = (double)(a1) - (double)(a0), d2 = (double)(a2) - (double)(a0); \
+        A = (a0);                                                      \
+        DX = (d1 * ey2 - d2 * ey1) * ia;                               \
+        DY = (d2 * ex1 - d1 * ex2) * ia;                               \
+    } while (0)
+    PLANE(p0->sz, p1->sz, p2->sz, t.z0, t.dzdx, t.dzdy);
+    double iw0, diwdx, diwdy;
+    PLANE(p0->rhw, p1->rhw, p2->rhw, iw0, diwdx, diwdy);
+    t.iw0 = (float)iw0;
+    t.diwdx = (float)diwdx;
+    t.diwdy = (float)diwdy;
+    t.persp = !(p0->rhw == p1->rhw && p1->rhw == p2->rhw);
+    const int nv = d->nv;
+    for (int j = 0; j < nv; j++) {
+        double a0, ax, ay;
+        if (t.persp) {
+            PLANE((double)v0[j] * p0->rhw, (double)v1[j] * p1->rhw, (double)v2[j] * p2->rhw, a0, ax, ay);
+        } else {
+            PLANE(v0[j], v1[j], v2[j], a0, ax, ay);
+        }
+        t.a0[j] = (float)a0;
+        t.dadx[j] = (float)ax;
+        t.dady[j] = (float)ay;
+    }
+#undef PLANE
+    if (d->fs.flat) memcpy(t.flat, provoking, (size_t)(nv < 8 ? nv : 8) * sizeof(float));
+
+    ctx->stats.triangles_rasterized++;
+    span_fn span = ctx->span;
+    for (int64_t y = row0; y <= row1; y++) {
+        int64_t xl = col0, xr = col1;
+        int empty = 0;
+        for (int i = 0; i < 3; i++) {
+            const struct edge *e = &t.e[i];
+            if (e->kind == EDGE_UPPER) xr = min64(xr, e->q);
+            else if (e->kind == EDGE_LOWER) xl = max64(xl, e->q);
+            else if (e->n < 0) empty = 1;
+        }
+        if (!empty && xl <= xr) span(ctx, &t, (int)y, (int)xl, (int)xr);
+        edge_step(&t.e[0]);
+        edge_step(&t.e[1]);
+        edge_step(&t.e[2]);
+    }
+}
