@@ -602,6 +602,11 @@ typedef uint32_t D3DCOLOR;
 typedef struct _D3DVECTOR { float x; float y; float z; } D3DVECTOR;
 typedef struct _D3DCOLORVALUE { float r; float g; float b; float a; } D3DCOLORVALUE;
 typedef struct _D3DMATRIX { float m[4][4]; } D3DMATRIX;
+/* D3DX value types (d3dx9math.h): plain float layouts; the Python classes add the operators. */
+typedef struct _D3DXVECTOR2 { float x; float y; } D3DXVECTOR2;
+typedef struct _D3DXVECTOR4 { float x; float y; float z; float w; } D3DXVECTOR4;
+typedef struct _D3DXQUATERNION { float x; float y; float z; float w; } D3DXQUATERNION;
+typedef struct _D3DXPLANE { float a; float b; float c; float d; } D3DXPLANE;
 typedef struct _D3DRECT { LONG x1; LONG y1; LONG x2; LONG y2; } D3DRECT;
 typedef struct _RECT { LONG left; LONG top; LONG right; LONG bottom; } RECT;
 typedef struct _D3DVIEWPORT9 {

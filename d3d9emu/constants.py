@@ -1,0 +1,109 @@
+"""Every D3D9 constant, read from the compiled header (csrc/d3d9types.h) - never restated.
+
+Also the SDK's constant macros that take arguments (D3DCOLOR_ARGB, D3DTS_WORLDMATRIX, ...).
+"""
+from ._ffi import lib
+
+_PREFIXES = ("D3D", "MAX_FVF_DECL_SIZE", "MAXD3DDECLLENGTH", "S_OK", "S_FALSE", "E_")
+
+CONSTANTS = {}
+for _name in dir(lib):
+    if _name.startswith(_PREFIXES) and not _name.startswith("D3D9EMU"):
+        _value = getattr(lib, _name)
+        if isinstance(_value, int):
+            CONSTANTS[_name] = _value
+globals().update(CONSTANTS)
+
+TRUE = 1
+FALSE = 0
+NULL = None
+
+
+def D3DCOLOR_ARGB(a, r, g, b):
+    """Pack 8-bit channels into a D3DCOLOR 0xAARRGGBB (each masked to 8 bits, as the macro)."""
+    return ((int(a) & 0xFF) << 24) | ((int(r) & 0xFF) << 16) | ((int(g) & 0xFF) << 8) | (int(b) & 0xFF)
+
+
+def D3DCOLOR_RGBA(r, g, b, a):
+    return D3DCOLOR_ARGB(a, r, g, b)
+
+
+def D3DCOLOR_XRGB(r, g, b):
+    return D3DCOLOR_ARGB(0xFF, r, g, b)
+
+
+def D3DCOLOR_XYUV(y, u, v):
+    return D3DCOLOR_ARGB(0xFF, y, u, v)
+
+
+def D3DCOLOR_AYUV(a, y, u, v):
+    return D3DCOLOR_ARGB(a, y, u, v)
+
+
+def D3DCOLOR_COLORVALUE(r, g, b, a):
+    """Floats to a D3DCOLOR the way the macro does: (DWORD)(x*255.f), truncated, not clamped,
+    then masked to 8 bits (spec digest §5.1): 0.5 -> 0x7F."""
+    import numpy as np
+
+    def ch(x):
+        v = np.float32(np.float32(x) * np.float32(255.0))
+        return int(v) & 0xFF if np.isfinite(v) else 0
+
+    return D3DCOLOR_RGBA(ch(r), ch(g), ch(b), ch(a))
+
+
+def D3DTS_WORLDMATRIX(index):
+    return 256 + int(index)
+
+
+def D3DFVF_TEXCOORDSIZE1(i):
+    return 3 << (16 + 2 * i)
+
+
+def D3DFVF_TEXCOORDSIZE2(i):
+    return 0
+
+
+def D3DFVF_TEXCOORDSIZE3(i):
+    return 1 << (16 + 2 * i)
+
+
+def D3DFVF_TEXCOORDSIZE4(i):
+    return 2 << (16 + 2 * i)
+
+
+def D3DVS_VERSION(major, minor):
+    return 0xFFFE0000 | (major << 8) | minor
+
+
+def D3DPS_VERSION(major, minor):
+    return 0xFFFF0000 | (major << 8) | minor
+
+
+def D3DSHADER_VERSION_MAJOR(version):
+    return (version >> 8) & 0xFF
+
+
+def D3DSHADER_VERSION_MINOR(version):
+    return version & 0xFF
+
+
+def MAKE_D3DHRESULT(code):
+    return 0x88760000 | code
+
+
+def FtoDW(f):
+    """A float as the DWORD holding its bits (the textbooks' FtoDw), for float render states."""
+    import struct
+    return struct.unpack("<I", struct.pack("<f", f))[0]
+
+
+FtoDw = FtoDW
+
+__all__ = sorted(CONSTANTS) + [
+    "TRUE", "FALSE", "NULL", "D3DCOLOR_ARGB", "D3DCOLOR_RGBA", "D3DCOLOR_XRGB", "D3DCOLOR_XYUV",
+    "D3DCOLOR_AYUV", "D3DCOLOR_COLORVALUE", "D3DTS_WORLDMATRIX", "D3DFVF_TEXCOORDSIZE1",
+    "D3DFVF_TEXCOORDSIZE2", "D3DFVF_TEXCOORDSIZE3", "D3DFVF_TEXCOORDSIZE4", "D3DVS_VERSION",
+    "D3DPS_VERSION", "D3DSHADER_VERSION_MAJOR", "D3DSHADER_VERSION_MINOR", "MAKE_D3DHRESULT",
+    "FtoDW", "FtoDw",
+]
