@@ -121,3 +121,10 @@ void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t
         }
     }
 }
+
+/* Bytes of one element of a D3DDECLTYPE (spec digest §6.2); 0 for UNUSED or unknown. */
+uint32_t d3d9emu_decltype_size(uint32_t type)
+{
+    static const uint8_t sizes[] = {4, 8, 12, 16, 4, 4, 4, 8, 4, 4, 8, 4, 8, 4, 4, 4, 8};
+    return type < sizeof(sizes) ? sizes[type] : 0;
+}

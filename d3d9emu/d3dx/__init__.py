@@ -1,0 +1,16 @@
+"""The D3DX helpers the textbooks use: math, colours, meshes, image saving, effects."""
+from .image import D3DXSaveSurfaceToFile
+from ..vertexdecl import elements_from_fvf as _elements_from_fvf, fvf_vertex_size as _fvf_vertex_size
+
+__all__ = ["D3DXSaveSurfaceToFile", "D3DXGetFVFVertexSize", "D3DXDeclaratorFromFVF"]
+
+
+def D3DXGetFVFVertexSize(FVF):
+    """Bytes per vertex of an FVF code."""
+    return _fvf_vertex_size(FVF)
+
+
+def D3DXDeclaratorFromFVF(FVF):
+    """The vertex elements equivalent to an FVF code, ending with D3DDECL_END()."""
+    from ..types import D3DDECL_END
+    return _elements_from_fvf(FVF) + [D3DDECL_END()]

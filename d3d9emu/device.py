@@ -1,0 +1,993 @@
+"""IDirect3DDevice9: validation and state in Python, the draw path in a backend.
+
+Every setter is validate -> store: render states, transforms, the viewport, the material and
+the active lights are written straight into the C struct d3d9emu_state, which both backends
+read. A draw fills one struct d3d9emu_draw and hands it to the backend: the C rasterizer for
+D3DDEVTYPE_HAL, the float64 numpy pipeline of d3d9emu.ref for D3DDEVTYPE_REF. DrawPrimitiveUP,
+DrawIndexedPrimitiveUP and ID3DXMesh.DrawSubset all end in the same _submit call.
+
+Quirks follow Windows where Wine's tests (which run on Windows) or DXVK document it; each
+carries its evidence.
+"""
+import ctypes
+import os
+import struct
+
+import numpy as np
+
+from ._ffi import ffi, lib
+from .buffers import IDirect3DIndexBuffer9, IDirect3DVertexBuffer9
+from .hresult import D3DError, invalid_call
+from .resource import Unknown
+from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
+from .types import (D3DDISPLAYMODE, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS,
+                    D3DRECT, D3DVIEWPORT9, RECT)
+from .vertexdecl import IDirect3DVertexDeclaration9, elements_from_fvf
+
+D3D_OK = lib.D3D_OK
+_U32 = 0xFFFFFFFF
+_MAX_STRIDE = lib.D3D9EMU_MAX_STREAM_STRIDE
+_ENABLED_LIGHT = 128      # GetLightEnable reports 128, not TRUE (DXVK "weird quirk", spec §3.7)
+HEADLESS_WIDTH, HEADLESS_HEIGHT = 640, 480
+
+# vertices used by n primitives: a*n + b (spec digest §7.1)
+_PRIMITIVE_VERTICES = {
+    lib.D3DPT_POINTLIST: (1, 0), lib.D3DPT_LINELIST: (2, 0), lib.D3DPT_LINESTRIP: (1, 1),
+    lib.D3DPT_TRIANGLELIST: (3, 0), lib.D3DPT_TRIANGLESTRIP: (1, 2), lib.D3DPT_TRIANGLEFAN: (1, 2),
+}
+_STENCIL_FORMATS = (lib.D3DFMT_D24S8,)
+
+
+def _dword(value):
+    """A render-state value as the DWORD D3D9 stores: ints (negative ones wrap), bools,
+    floats (their bits, for the float states), D3DXCOLOR (its D3DCOLOR)."""
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, int):
+        return value & _U32
+    if isinstance(value, float):
+        return struct.unpack("<I", struct.pack("<f", value))[0]
+    return int(value.__index__()) & _U32
+
+
+def _as_bytes(obj, size, what):
+    """The size bytes of a D3D structure argument, from the struct or anything shaped like it."""
+    if isinstance(obj, ctypes.Structure) and ctypes.sizeof(obj) == size:
+        return obj
+    if obj is None:
+        raise invalid_call("%s is NULL" % what)
+    arr = np.ascontiguousarray(obj, dtype=np.float32)
+    if arr.nbytes != size:
+        raise invalid_call("%s has %d bytes, expected %d" % (what, arr.nbytes, size))
+    return arr
+
+
+def _user_buffer(data):
+    """cffi view of the memory of a user vertex or index array (any buffer; a list of ctypes
+    structures is packed into an array first)."""
+    if isinstance(data, (list, tuple)) and data and isinstance(data[0], ctypes.Structure):
+        data = (type(data[0]) * len(data))(*data)
+    try:
+        return ffi.from_buffer(data)
+    except TypeError:
+        raise invalid_call("vertex or index data must be a buffer (a ctypes array, bytes or a numpy "
+                           "array), not %s" % type(data).__name__) from None
+
+
+class _UserStream:
+    """Stream-0 memory of an UP draw: stands in for a vertex buffer for one draw."""
+    _interface = "user memory"
+    released = False
+
+    def __init__(self, buf):
+        self._buf = buf
+        self._cptr = ffi.cast("uint8_t *", buf)
+        self._length = len(buf)
+
+
+class IDirect3DDevice9(Unknown):
+    _interface = "IDirect3DDevice9"
+
+    def __init__(self, d3d, devtype, hwnd, flags, pp):
+        super().__init__()
+        if not isinstance(pp, D3DPRESENT_PARAMETERS):
+            raise invalid_call("pPresentationParameters must be a D3DPRESENT_PARAMETERS")
+        vp_flags = flags & (lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING | lib.D3DCREATE_HARDWARE_VERTEXPROCESSING |
+                            lib.D3DCREATE_MIXED_VERTEXPROCESSING)
+        if vp_flags not in (lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING, lib.D3DCREATE_HARDWARE_VERTEXPROCESSING,
+                            lib.D3DCREATE_MIXED_VERTEXPROCESSING):
+            raise invalid_call("BehaviorFlags must have exactly one of D3DCREATE_SOFTWARE_, HARDWARE_ or "
+                               "MIXED_VERTEXPROCESSING")
+        self._d3d = d3d
+        self._devtype = devtype
+        self._hwnd = hwnd
+        self._flags = flags
+        self._ctx = ffi.gc(lib.d3d9emu_context_new(), lib.d3d9emu_context_free)
+        if self._ctx == ffi.NULL:
+            raise D3DError(lib.E_OUTOFMEMORY, "no memory for the rasterizer context")
+        self._state = lib.d3d9emu_context_state(self._ctx)
+        self._rs = self._state.rs
+        self._stats = lib.d3d9emu_context_stats(self._ctx)
+        self._err = lib.d3d9emu_context_error(self._ctx)
+        self._desc = ffi.new("struct d3d9emu_draw *")
+        if os.environ.get("D3D9EMU_FORCE_GENERIC"):
+            self._state.options |= lib.D3D9EMU_OPT_FORCE_GENERIC
+        if devtype == lib.D3DDEVTYPE_REF:
+            from .ref import RefBackend
+            self._backend = RefBackend(self)
+        else:
+            self._backend = None
+        self._capture_dir = os.environ.get("D3D9EMU_CAPTURE_DIR") or None
+        self.frame_count = 0
+        self._create_swap_chain(pp)
+        self._reset_state()
+
+    # ---------------------------------------------------------------- creation, reset
+    def _create_swap_chain(self, pp):
+        if pp.BackBufferWidth == 0:
+            pp.BackBufferWidth = HEADLESS_WIDTH
+        if pp.BackBufferHeight == 0:
+            pp.BackBufferHeight = HEADLESS_HEIGHT
+        if pp.BackBufferFormat == lib.D3DFMT_UNKNOWN:
+            if not pp.Windowed:
+                raise invalid_call("D3DFMT_UNKNOWN back buffers are only allowed in windowed mode")
+            pp.BackBufferFormat = lib.D3DFMT_X8R8G8B8   # the display format
+        if pp.BackBufferFormat not in RENDER_TARGET_FORMATS:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "back buffer format %s is not supported (A8R8G8B8 and "
+                           "X8R8G8B8 are)" % format_name(pp.BackBufferFormat))
+        if pp.BackBufferCount == 0:
+            pp.BackBufferCount = 1
+        if pp.BackBufferCount > 3:
+            raise invalid_call("BackBufferCount %d: at most 3" % pp.BackBufferCount)
+        if pp.MultiSampleType != lib.D3DMULTISAMPLE_NONE:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "d3d9emu does not multisample")
+        if pp.SwapEffect not in (lib.D3DSWAPEFFECT_DISCARD, lib.D3DSWAPEFFECT_FLIP, lib.D3DSWAPEFFECT_COPY):
+            raise invalid_call("invalid SwapEffect %r" % pp.SwapEffect)
+        if pp.EnableAutoDepthStencil and pp.AutoDepthStencilFormat not in DEPTH_FORMATS:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "depth-stencil format %s is not supported (D16, D24S8, "
+                           "D24X8, D32, D32F_LOCKABLE are)" % format_name(pp.AutoDepthStencilFormat))
+        w, h = pp.BackBufferWidth, pp.BackBufferHeight
+        self._pp = D3DPRESENT_PARAMETERS.from_buffer_copy(pp)
+        self._back_buffers = [IDirect3DSurface9(self, w, h, pp.BackBufferFormat, lib.D3DUSAGE_RENDERTARGET,
+                                                lib.D3DPOOL_DEFAULT) for _ in range(pp.BackBufferCount)]
+        self._auto_depth = None
+        if pp.EnableAutoDepthStencil:
+            self._auto_depth = IDirect3DSurface9(self, w, h, pp.AutoDepthStencilFormat,
+                                                 lib.D3DUSAGE_DEPTHSTENCIL, lib.D3DPOOL_DEFAULT)
+        self._front = None
+
+    def _reset_state(self):
+        rt = self._back_buffers[0]
+        lib.d3d9emu_state_reset(self._state, int(self._auto_depth is not None), rt.width, rt.height)
+        self._render_target = None
+        self._depth = None
+        self._bind_render_target(rt)
+        self._bind_depth(self._auto_depth)
+        self._streams = [None] * lib.D3D9EMU_MAX_STREAMS
+        for i in range(lib.D3D9EMU_MAX_STREAMS):
+            self._desc.streams[i].data = ffi.NULL
+        self._indices = None
+        self._decl = None
+        self._fvf = 0
+        self._fvf_decls = {}
+        self._desc.decl = ffi.NULL
+        self._lights = {}
+        self._light_on = set()
+        self._other_transforms = {}
+        self._in_scene = False
+        self._clip_planes = {}
+        self._software_vp = bool(self._flags & lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING)
+
+    def _bind_render_target(self, surf):
+        t = self._state.target
+        self._render_target = surf
+        t.color = surf._cptr
+        t.color_pitch = surf.pitch
+        t.color_format = surf.format
+        t.width, t.height = surf.width, surf.height
+        vp = self._state.viewport
+        vp.X = vp.Y = 0
+        vp.Width, vp.Height = surf.width, surf.height
+        vp.MinZ, vp.MaxZ = 0.0, 1.0
+        sc = self._state.scissor
+        sc.left = sc.top = 0
+        sc.right, sc.bottom = surf.width, surf.height
+
+    def _bind_depth(self, surf):
+        t = self._state.target
+        self._depth = surf
+        if surf is None:
+            t.depth = ffi.NULL
+            t.depth_format = lib.D3DFMT_UNKNOWN
+            t.depth_pitch = 0
+            t.depth_width = t.depth_height = 0
+        else:
+            t.depth = surf._cptr
+            t.depth_pitch = surf.pitch
+            t.depth_format = surf.format
+            t.depth_width, t.depth_height = surf.width, surf.height
+
+    def Reset(self, pPresentationParameters):
+        """Recreate the swap chain and return every state to its default (ZENABLE again from
+        EnableAutoDepthStencil, spec digest §4)."""
+        self._check_alive()
+        self._create_swap_chain(pPresentationParameters)
+        self._reset_state()
+        return D3D_OK
+
+    def TestCooperativeLevel(self):
+        self._check_alive()
+        return D3D_OK      # a headless device is never lost
+
+    def GetDirect3D(self):
+        self._check_alive()
+        self._d3d.AddRef()
+        return self._d3d
+
+    def GetDeviceCaps(self):
+        self._check_alive()
+        from .direct3d9 import device_caps
+        return device_caps(self._devtype)
+
+    def GetDisplayMode(self, iSwapChain=0):
+        self._check_alive()
+        from .direct3d9 import DISPLAY_HEIGHT, DISPLAY_REFRESH, DISPLAY_WIDTH
+        return D3DDISPLAYMODE(DISPLAY_WIDTH, DISPLAY_HEIGHT, DISPLAY_REFRESH, lib.D3DFMT_X8R8G8B8)
+
+    def GetAvailableTextureMem(self):
+        self._check_alive()
+        return 512 * 1024 * 1024
+
+    def EvictManagedResources(self):
+        self._check_alive()
+        return D3D_OK
+
+    def GetNumberOfSwapChains(self):
+        self._check_alive()
+        return 1
+
+    def SetSoftwareVertexProcessing(self, bSoftware):
+        self._check_alive()
+        self._software_vp = bool(bSoftware)
+        return D3D_OK
+
+    def GetSoftwareVertexProcessing(self):
+        self._check_alive()
+        return int(self._software_vp)
+
+    def ShowCursor(self, bShow):
+        self._check_alive()
+        return False
+
+    def SetGammaRamp(self, iSwapChain, Flags, pRamp):
+        self._check_alive()
+
+    # ---------------------------------------------------------------- d3d9emu extensions
+    def capture_frames(self, folder):
+        """Write every presented frame to folder/frame_NNNNN.png (None stops). The environment
+        variable D3D9EMU_CAPTURE_DIR does the same for unmodified programs."""
+        self._capture_dir = os.fspath(folder) if folder is not None else None
+
+    @property
+    def stats(self):
+        """Pipeline counters since creation (draws, triangles, fragments, ...) as a dict."""
+        s = self._stats
+        return {name: getattr(s, name) for name, _ in ffi.typeof("struct d3d9emu_stats").fields}
+
+    @property
+    def is_reference(self):
+        return self._devtype == lib.D3DDEVTYPE_REF
+
+    # ---------------------------------------------------------------- scenes, clear, present
+    def BeginScene(self):
+        self._check_alive()
+        if self._in_scene:
+            raise invalid_call("BeginScene inside a scene: EndScene was not called")
+        self._in_scene = True
+        return D3D_OK
+
+    def EndScene(self):
+        self._check_alive()
+        if not self._in_scene:
+            raise invalid_call("EndScene without BeginScene")
+        self._in_scene = False
+        return D3D_OK
+
+    def _clip_rects(self, Count, pRects):
+        """Rectangles (x1, y1, x2, y2) a Clear touches: each D3DRECT, intersected with the
+        viewport and (SCISSORTESTENABLE) the scissor rectangle (spec digest §7.4)."""
+        vp = self._state.viewport
+        x0, y0, x1, y1 = vp.X, vp.Y, vp.X + vp.Width, vp.Y + vp.Height
+        if self._rs[lib.D3DRS_SCISSORTESTENABLE]:
+            sc = self._state.scissor
+            x0, y0, x1, y1 = max(x0, sc.left), max(y0, sc.top), min(x1, sc.right), min(y1, sc.bottom)
+        if pRects is None:
+            rects = [(x0, y0, x1, y1)] if (x1 > x0 and y1 > y0) else []
+            return rects
+        if isinstance(pRects, D3DRECT):
+            pRects = [pRects]
+        out = []
+        for r in list(pRects)[:Count]:
+            rx0, ry0, rx1, ry1 = max(r.x1, x0), max(r.y1, y0), min(r.x2, x1), min(r.y2, y1)
+            if rx1 > rx0 and ry1 > ry0:
+                out.append((rx0, ry0, rx1, ry1))
+        return out
+
+    def Clear(self, Count, pRects, Flags, Color, Z, Stencil):
+        """Clear the render target, depth and stencil within the viewport."""
+        self._check_alive()
+        if Flags & ~(lib.D3DCLEAR_TARGET | lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL):
+            raise invalid_call("Clear flags 0x%X are not D3DCLEAR_* bits" % Flags)
+        ds = self._depth
+        if Flags & (lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL) and ds is None:
+            raise invalid_call("Clear of ZBUFFER or STENCIL with no depth-stencil surface bound")
+        if Flags & lib.D3DCLEAR_STENCIL and ds.format not in _STENCIL_FORMATS:
+            raise invalid_call("Clear of STENCIL on a %s surface, which has no stencil" % format_name(ds.format))
+        if Count == 0 and pRects is not None:
+            return D3D_OK          # DXVK: nothing to clear
+        rects = self._clip_rects(Count, pRects)
+        if Flags & lib.D3DCLEAR_TARGET:
+            rt = self._render_target
+            c = _dword(Color)
+            if rt.format == lib.D3DFMT_X8R8G8B8:
+                c |= 0xFF000000        # the unused byte reads as opaque, as the draws write it
+            px = rt.pixels()
+            for x0, y0, x1, y1 in rects:
+                px[y0:y1, x0:x1] = c
+        if Flags & (lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL):
+            z = min(max(float(Z), 0.0), 1.0)
+            px = ds.pixels()
+            f = ds.format
+            for x0, y0, x1, y1 in rects:
+                region = px[y0:y1, x0:x1]
+                if f == lib.D3DFMT_D32F_LOCKABLE:
+                    region[...] = np.float32(z)
+                elif f in (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE):
+                    region[...] = int(z * 65535.0 + 0.5)
+                elif f == lib.D3DFMT_D32:
+                    region[...] = int(z * 4294967295.0 + 0.5)
+                else:      # D24S8 / D24X8: depth in bits 31..8, stencil 7..0
+                    keep = np.uint32(0)
+                    new = np.uint32(0)
+                    if Flags & lib.D3DCLEAR_ZBUFFER:
+                        new |= np.uint32(int(z * 16777215.0 + 0.5) << 8)
+                    else:
+                        keep |= np.uint32(0xFFFFFF00)
+                    if Flags & lib.D3DCLEAR_STENCIL:
+                        new |= np.uint32(int(Stencil) & 0xFF)
+                    else:
+                        keep |= np.uint32(0xFF)
+                    region[...] = (region & keep) | new
+        return D3D_OK
+
+    def Present(self, pSourceRect=None, pDestRect=None, hDestWindowOverride=None, pDirtyRegion=None):
+        """Headless: counts the frame and, when capturing, writes the back buffer to a PNG."""
+        self._check_alive()
+        self.frame_count += 1
+        bb = self._back_buffers[0]
+        self._front = bb.pixels().copy()
+        if self._capture_dir:
+            from .d3dx.image import D3DXSaveSurfaceToFile
+            os.makedirs(self._capture_dir, exist_ok=True)
+            path = os.path.join(self._capture_dir, "frame_%05d.png" % self.frame_count)
+            D3DXSaveSurfaceToFile(path, lib.D3DXIFF_PNG, bb, None, None)
+        return D3D_OK
+
+    # ---------------------------------------------------------------- surfaces
+    def GetBackBuffer(self, iSwapChain, iBackBuffer, Type=lib.D3DBACKBUFFER_TYPE_MONO):
+        self._check_alive()
+        if iSwapChain != 0:
+            raise invalid_call("swap chain %r: the device has one, 0" % (iSwapChain,))
+        if not 0 <= iBackBuffer < len(self._back_buffers):
+            raise invalid_call("back buffer %r: the swap chain has %d" % (iBackBuffer, len(self._back_buffers)))
+        s = self._back_buffers[iBackBuffer]
+        s.AddRef()
+        return s
+
+    def GetRenderTarget(self, RenderTargetIndex=0):
+        self._check_alive()
+        if RenderTargetIndex != 0:
+            raise D3DError(lib.D3DERR_NOTFOUND, "render target %r is not set" % (RenderTargetIndex,))
+        self._render_target.AddRef()
+        return self._render_target
+
+    def SetRenderTarget(self, RenderTargetIndex, pRenderTarget):
+        """Bind a render target; like D3D9, this resets the viewport and the scissor rectangle
+        to the whole new target."""
+        self._check_alive()
+        if RenderTargetIndex != 0:
+            raise invalid_call("render target index %r: d3d9emu has one (NumSimultaneousRTs = 1)"
+                               % (RenderTargetIndex,))
+        if not isinstance(pRenderTarget, IDirect3DSurface9) or pRenderTarget.released:
+            raise invalid_call("render target 0 must be a live surface")
+        if not pRenderTarget._usage & lib.D3DUSAGE_RENDERTARGET:
+            raise invalid_call("the surface was not created with D3DUSAGE_RENDERTARGET")
+        self._bind_render_target(pRenderTarget)
+        return D3D_OK
+
+    def GetDepthStencilSurface(self):
+        self._check_alive()
+        if self._depth is None:
+            raise D3DError(lib.D3DERR_NOTFOUND, "no depth-stencil surface is bound")
+        self._depth.AddRef()
+        return self._depth
+
+    def SetDepthStencilSurface(self, pNewZStencil):
+        self._check_alive()
+        if pNewZStencil is not None:
+            if not isinstance(pNewZStencil, IDirect3DSurface9) or pNewZStencil.released:
+                raise invalid_call("the depth-stencil surface must be a live surface or None")
+            if not pNewZStencil.is_depth:
+                raise invalid_call("a %s surface is not a depth-stencil format" % format_name(pNewZStencil.format))
+            rt = self._render_target
+            if pNewZStencil.width < rt.width or pNewZStencil.height < rt.height:
+                raise invalid_call("the depth-stencil surface is smaller than the render target")
+        self._bind_depth(pNewZStencil)
+        return D3D_OK
+
+    def CreateRenderTarget(self, Width, Height, Format, MultiSample=0, MultisampleQuality=0,
+                           Lockable=False, pSharedHandle=None):
+        self._check_alive()
+        if Format not in RENDER_TARGET_FORMATS:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "render target format %s is not supported" % format_name(Format))
+        if MultiSample != lib.D3DMULTISAMPLE_NONE:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "d3d9emu does not multisample")
+        return IDirect3DSurface9(self, Width, Height, Format, lib.D3DUSAGE_RENDERTARGET, lib.D3DPOOL_DEFAULT)
+
+    def CreateDepthStencilSurface(self, Width, Height, Format, MultiSample=0, MultisampleQuality=0,
+                                  Discard=False, pSharedHandle=None):
+        self._check_alive()
+        if Format not in DEPTH_FORMATS:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "depth-stencil format %s is not supported" % format_name(Format))
+        if MultiSample != lib.D3DMULTISAMPLE_NONE:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "d3d9emu does not multisample")
+        return IDirect3DSurface9(self, Width, Height, Format, lib.D3DUSAGE_DEPTHSTENCIL, lib.D3DPOOL_DEFAULT)
+
+    def CreateOffscreenPlainSurface(self, Width, Height, Format, Pool, pSharedHandle=None):
+        self._check_alive()
+        if Pool == lib.D3DPOOL_MANAGED:
+            raise invalid_call("offscreen plain surfaces cannot be in D3DPOOL_MANAGED")
+        if Format in DEPTH_FORMATS:
+            raise invalid_call("offscreen plain surfaces cannot have a depth format")
+        return IDirect3DSurface9(self, Width, Height, Format, 0, Pool)
+
+    def GetRenderTargetData(self, pRenderTarget, pDestSurface):
+        """Copy a render target into a SYSTEMMEM surface of the same size and format (§9)."""
+        self._check_alive()
+        src, dst = pRenderTarget, pDestSurface
+        for s in (src, dst):
+            if not isinstance(s, IDirect3DSurface9) or s.released:
+                raise invalid_call("GetRenderTargetData needs two live surfaces")
+        if src is dst:
+            return D3D_OK          # DXVK: nothing to copy
+        if not src._usage & lib.D3DUSAGE_RENDERTARGET:
+            raise invalid_call("the source of GetRenderTargetData must be a render target")
+        if dst._pool != lib.D3DPOOL_SYSTEMMEM:
+            raise invalid_call("the destination of GetRenderTargetData must be in D3DPOOL_SYSTEMMEM")
+        if (src.width, src.height, src.format) != (dst.width, dst.height, dst.format):
+            raise invalid_call("GetRenderTargetData: size or format differ (%dx%d %s vs %dx%d %s)"
+                               % (src.width, src.height, format_name(src.format), dst.width, dst.height,
+                                  format_name(dst.format)))
+        dst._data[...] = src._data
+        return D3D_OK
+
+    def GetFrontBufferData(self, iSwapChain, pDestSurface):
+        """The last presented frame, converted to A8R8G8B8 (headless: the desktop is the back
+        buffer's size)."""
+        self._check_alive()
+        dst = pDestSurface
+        bb = self._back_buffers[0]
+        if dst.format != lib.D3DFMT_A8R8G8B8 or (dst.width, dst.height) != (bb.width, bb.height):
+            raise invalid_call("GetFrontBufferData needs an A8R8G8B8 surface of the back buffer's size")
+        front = self._front if self._front is not None else np.zeros_like(bb.pixels())
+        out = dst.pixels()
+        out[...] = front
+        if bb.format == lib.D3DFMT_X8R8G8B8:
+            out |= np.uint32(0xFF000000)
+        return D3D_OK
+
+    # ---------------------------------------------------------------- render states
+    def SetRenderState(self, State, Value):
+        self._check_alive()
+        if not 0 <= State < 256:
+            return D3D_OK          # DXVK and Wine ignore states beyond the table
+        self._rs[State] = _dword(Value)
+        return D3D_OK
+
+    def GetRenderState(self, State):
+        self._check_alive()
+        if not 0 <= State < 256:
+            raise invalid_call("render state %r is out of range" % (State,))
+        return self._rs[State]
+
+    # ---------------------------------------------------------------- transforms
+    def _transform_slot(self, State):
+        if State == lib.D3DTS_WORLD:
+            return self._state.world
+        if State == lib.D3DTS_VIEW:
+            return self._state.view
+        if State == lib.D3DTS_PROJECTION:
+            return self._state.projection
+        if lib.D3DTS_TEXTURE0 <= State <= lib.D3DTS_TEXTURE7 or 256 < State < 512:
+            return None
+        raise invalid_call("transform state %r is not a D3DTRANSFORMSTATETYPE" % (State,))
+
+    def SetTransform(self, State, pMatrix):
+        self._check_alive()
+        src = _as_bytes(pMatrix, 64, "pMatrix")
+        slot = self._transform_slot(State)
+        if slot is None:
+            self._other_transforms[State] = D3DMATRIX.from_buffer_copy(memoryview(src).cast("B"))
+        else:
+            ffi.memmove(slot, src, 64)
+        return D3D_OK
+
+    def GetTransform(self, State):
+        self._check_alive()
+        from .d3dx.math import D3DXMATRIX
+        slot = self._transform_slot(State)
+        out = D3DXMATRIX()
+        if slot is None:
+            m = self._other_transforms.get(State)
+            if m is None:
+                for i in range(4):
+                    out.m[i][i] = 1.0
+            else:
+                ctypes.memmove(ctypes.addressof(out), ctypes.addressof(m), 64)
+        else:
+            ffi.memmove(out, slot, 64)
+        return out
+
+    def MultiplyTransform(self, State, pMatrix):
+        """The transform becomes pMatrix x current (pMatrix is applied first, spec §1.3)."""
+        self._check_alive()
+        cur = np.array(self.GetTransform(State).m, np.float32)
+        m = np.frombuffer(memoryview(_as_bytes(pMatrix, 64, "pMatrix")).cast("B"), np.float32).reshape(4, 4)
+        return self.SetTransform(State, np.ascontiguousarray(m @ cur, np.float32))
+
+    # ---------------------------------------------------------------- viewport, scissor
+    def SetViewport(self, pViewport):
+        self._check_alive()
+        vp = pViewport
+        if not isinstance(vp, D3DVIEWPORT9):
+            raise invalid_call("pViewport must be a D3DVIEWPORT9")
+        rt = self._render_target
+        if vp.Width == 0 or vp.Height == 0:
+            raise invalid_call("viewport of %dx%d: Width and Height must be positive" % (vp.Width, vp.Height))
+        if vp.X + vp.Width > rt.width or vp.Y + vp.Height > rt.height:
+            raise invalid_call("viewport (%d, %d, %d, %d) does not fit the %dx%d render target"
+                               % (vp.X, vp.Y, vp.Width, vp.Height, rt.width, rt.height))
+        ffi.memmove(ffi.addressof(self._state, "viewport"), vp, ctypes.sizeof(vp))
+        return D3D_OK
+
+    def GetViewport(self):
+        self._check_alive()
+        out = D3DVIEWPORT9()
+        ffi.memmove(out, ffi.addressof(self._state, "viewport"), ctypes.sizeof(out))
+        return out
+
+    def SetScissorRect(self, pRect):
+        self._check_alive()
+        if not isinstance(pRect, RECT):
+            raise invalid_call("pRect must be a RECT")
+        ffi.memmove(ffi.addressof(self._state, "scissor"), pRect, ctypes.sizeof(pRect))
+        return D3D_OK
+
+    def GetScissorRect(self):
+        self._check_alive()
+        out = RECT()
+        ffi.memmove(out, ffi.addressof(self._state, "scissor"), ctypes.sizeof(out))
+        return out
+
+    # ---------------------------------------------------------------- material and lights
+    def SetMaterial(self, pMaterial):
+        self._check_alive()
+        if not isinstance(pMaterial, D3DMATERIAL9):
+            raise invalid_call("SetMaterial needs a D3DMATERIAL9 (NULL is invalid)")
+        ffi.memmove(ffi.addressof(self._state, "material"), pMaterial, 68)
+        return D3D_OK
+
+    def GetMaterial(self):
+        self._check_alive()
+        out = D3DMATERIAL9()
+        ffi.memmove(out, ffi.addressof(self._state, "material"), 68)
+        return out
+
+    def _update_active_lights(self):
+        """The first 8 enabled lights by index are the ones D3D9 uses (DXVK, spec §3.7)."""
+        active = sorted(self._light_on)[:lib.D3D9EMU_MAX_LIGHTS]
+        for k, i in enumerate(active):
+            ffi.memmove(ffi.addressof(self._state.lights, k), self._lights[i], ctypes.sizeof(D3DLIGHT9))
+        self._state.num_lights = len(active)
+
+    def SetLight(self, Index, pLight):
+        """Store light Index (indices are sparse DWORDs). Like Wine, an unknown Type or negative
+        attenuation on a point or spot light is INVALIDCALL (spec digest §3.7, §10 row 4)."""
+        self._check_alive()
+        if not isinstance(pLight, D3DLIGHT9):
+            raise invalid_call("SetLight needs a D3DLIGHT9 (NULL is invalid)")
+        if pLight.Type not in (lib.D3DLIGHT_POINT, lib.D3DLIGHT_SPOT, lib.D3DLIGHT_DIRECTIONAL):
+            raise invalid_call("light %d has invalid Type %r" % (Index, pLight.Type))
+        if pLight.Type != lib.D3DLIGHT_DIRECTIONAL and min(pLight.Attenuation0, pLight.Attenuation1,
+                                                           pLight.Attenuation2) < 0:
+            raise invalid_call("light %d has a negative attenuation factor" % Index)
+        Index = int(Index) & _U32
+        self._lights[Index] = D3DLIGHT9.from_buffer_copy(pLight)
+        if Index in self._light_on:
+            self._update_active_lights()
+        return D3D_OK
+
+    def GetLight(self, Index):
+        self._check_alive()
+        light = self._lights.get(int(Index) & _U32)
+        if light is None:
+            raise invalid_call("light %r was never set" % (Index,))
+        return D3DLIGHT9.from_buffer_copy(light)
+
+    def LightEnable(self, Index, Enable):
+        """Enable or disable light Index; an index never set gets the default light first:
+        white directional along +z (spec digest §3.7)."""
+        self._check_alive()
+        Index = int(Index) & _U32
+        if Index not in self._lights:
+            light = D3DLIGHT9()
+            light.Type = lib.D3DLIGHT_DIRECTIONAL
+            light.Diffuse = (1.0, 1.0, 1.0, 0.0)
+            light.Direction = (0.0, 0.0, 1.0)
+            self._lights[Index] = light
+        if Enable:
+            self._light_on.add(Index)
+        else:
+            self._light_on.discard(Index)
+        self._update_active_lights()
+        return D3D_OK
+
+    def GetLightEnable(self, Index):
+        self._check_alive()
+        Index = int(Index) & _U32
+        if Index not in self._lights:
+            raise invalid_call("light %r was never set" % (Index,))
+        return _ENABLED_LIGHT if Index in self._light_on else 0
+
+    def SetClipPlane(self, Index, pPlane):
+        self._check_alive()
+        self._clip_planes[int(Index)] = tuple(float(x) for x in pPlane)
+        return D3D_OK
+
+    def GetClipPlane(self, Index):
+        self._check_alive()
+        return self._clip_planes.get(int(Index), (0.0, 0.0, 0.0, 0.0))
+
+    # ---------------------------------------------------------------- resources
+    def CreateVertexBuffer(self, Length, Usage, FVF, Pool, pSharedHandle=None):
+        self._check_alive()
+        if FVF:
+            elements_from_fvf(FVF)       # validates the code
+        return IDirect3DVertexBuffer9(self, Length, Usage, FVF, Pool)
+
+    def CreateIndexBuffer(self, Length, Usage, Format, Pool, pSharedHandle=None):
+        self._check_alive()
+        return IDirect3DIndexBuffer9(self, Length, Usage, Format, Pool)
+
+    def CreateVertexDeclaration(self, pVertexElements):
+        self._check_alive()
+        if pVertexElements is None:
+            raise invalid_call("CreateVertexDeclaration needs an element list")
+        return IDirect3DVertexDeclaration9(self, pVertexElements)
+
+    def SetVertexDeclaration(self, pDecl):
+        self._check_alive()
+        if pDecl is not None:
+            if not isinstance(pDecl, IDirect3DVertexDeclaration9):
+                raise invalid_call("SetVertexDeclaration needs an IDirect3DVertexDeclaration9")
+            pDecl._check_alive()
+        self._set_decl(pDecl, pDecl._fvf if pDecl is not None else 0)
+        return D3D_OK
+
+    def _set_decl(self, decl, fvf):
+        self._decl = decl
+        self._fvf = fvf
+        self._desc.decl = decl._c if decl is not None else ffi.NULL
+
+    def GetVertexDeclaration(self):
+        self._check_alive()
+        if self._decl is not None:
+            self._decl.AddRef()
+        return self._decl
+
+    def SetFVF(self, FVF):
+        """Set the vertex format by FVF code: the device uses the equivalent declaration, and
+        GetVertexDeclaration returns it (SetFVF and SetVertexDeclaration replace each other)."""
+        self._check_alive()
+        FVF = int(FVF)
+        if FVF == 0:
+            self._set_decl(None, 0)
+            return D3D_OK
+        decl = self._fvf_decls.get(FVF)
+        if decl is None:
+            decl = IDirect3DVertexDeclaration9(self, elements_from_fvf(FVF) + [_decl_end()])
+            self._fvf_decls[FVF] = decl
+        self._set_decl(decl, FVF)
+        return D3D_OK
+
+    def GetFVF(self):
+        self._check_alive()
+        return self._fvf
+
+    def SetStreamSource(self, StreamNumber, pStreamData, OffsetInBytes, Stride):
+        self._check_alive()
+        if not 0 <= StreamNumber < lib.D3D9EMU_MAX_STREAMS:
+            raise invalid_call("stream %r: streams are 0..15" % (StreamNumber,))
+        s = self._desc.streams[StreamNumber]
+        if pStreamData is None:
+            self._streams[StreamNumber] = None
+            s.data = ffi.NULL
+            return D3D_OK
+        if not isinstance(pStreamData, IDirect3DVertexBuffer9):
+            raise invalid_call("SetStreamSource needs an IDirect3DVertexBuffer9")
+        pStreamData._check_alive()
+        if OffsetInBytes < 0 or OffsetInBytes > pStreamData._length or OffsetInBytes % 4:
+            raise invalid_call("stream offset %r must be a multiple of 4 within the %d-byte buffer"
+                               % (OffsetInBytes, pStreamData._length))
+        if not 0 <= Stride <= _MAX_STRIDE:
+            raise invalid_call("stride %r: D3DCAPS9.MaxStreamStride is %d" % (Stride, _MAX_STRIDE))
+        self._streams[StreamNumber] = (pStreamData, int(OffsetInBytes), int(Stride))
+        s.data = pStreamData._cptr + OffsetInBytes
+        s.stride = Stride
+        s.size = pStreamData._length - OffsetInBytes
+        return D3D_OK
+
+    def GetStreamSource(self, StreamNumber):
+        """-> (vertex buffer or None, OffsetInBytes, Stride)."""
+        self._check_alive()
+        if not 0 <= StreamNumber < lib.D3D9EMU_MAX_STREAMS:
+            raise invalid_call("stream %r: streams are 0..15" % (StreamNumber,))
+        src = self._streams[StreamNumber]
+        if src is None:
+            return None, 0, 0
+        src[0].AddRef()
+        return src
+
+    def SetIndices(self, pIndexData):
+        self._check_alive()
+        if pIndexData is not None:
+            if not isinstance(pIndexData, IDirect3DIndexBuffer9):
+                raise invalid_call("SetIndices needs an IDirect3DIndexBuffer9")
+            pIndexData._check_alive()
+        self._indices = pIndexData
+        return D3D_OK
+
+    def GetIndices(self):
+        self._check_alive()
+        if self._indices is not None:
+            self._indices.AddRef()
+        return self._indices
+
+    # ---------------------------------------------------------------- draws
+    @staticmethod
+    def _vertex_count(PrimitiveType, PrimitiveCount):
+        ab = _PRIMITIVE_VERTICES.get(PrimitiveType)
+        if ab is None:
+            raise invalid_call("primitive type %r is not a D3DPRIMITIVETYPE" % (PrimitiveType,))
+        if not 0 <= PrimitiveCount <= lib.D3D9EMU_MAX_PRIMITIVES:
+            raise invalid_call("PrimitiveCount %r exceeds D3DCAPS9.MaxPrimitiveCount (%d)"
+                               % (PrimitiveCount, lib.D3D9EMU_MAX_PRIMITIVES))
+        return ab[0] * PrimitiveCount + ab[1]
+
+    def _vertex_limit(self):
+        """Vertices every stream the declaration reads can supply, after the draw-time checks."""
+        decl = self._decl
+        if decl is None:
+            raise invalid_call("draw with no vertex declaration or FVF set (SetVertexDeclaration or SetFVF)")
+        if decl.released:
+            raise invalid_call("the bound vertex declaration was released")
+        if not decl.has_position:
+            raise invalid_call("the vertex declaration has no POSITION0 or POSITIONT0 element")
+        limit = _U32
+        for s, end in decl._stream_ends:
+            src = self._streams[s]
+            if src is None:
+                raise invalid_call("stream %d, read by the vertex declaration, has no vertex buffer "
+                                   "(SetStreamSource)" % s)
+            vb, offset, stride = src
+            if vb.released:
+                raise invalid_call("use of a released IDirect3DVertexBuffer9 bound to stream %d" % s)
+            avail = vb._length - offset
+            if avail < end:
+                return 0
+            if stride:
+                limit = min(limit, (avail - end) // stride + 1)
+        return limit
+
+    def _submit(self):
+        d = self._desc
+        if self._backend is None:
+            hr = lib.d3d9emu_draw(self._ctx, d)
+        else:
+            hr = self._backend.draw(d)
+        if hr != 0:
+            self._raise_draw_error(hr)
+        return D3D_OK
+
+    def _raise_draw_error(self, hr):
+        hr &= _U32
+        e = self._err
+        d = self._desc
+        if hr == lib.E_OUTOFMEMORY:
+            raise D3DError(hr, "out of memory for the draw's vertices")
+        if e.index_position >= 0:
+            raise invalid_call("index %d of the draw names vertex %d (BaseVertexIndex %d), outside the "
+                               "%d vertices the vertex buffers hold"
+                               % (e.index_position, e.vertex, d.base_vertex, d.vertex_limit))
+        if e.vertex >= 0:
+            raise invalid_call("the draw reads vertex %d, outside the %d vertices the vertex buffers hold"
+                               % (e.vertex, d.vertex_limit))
+        raise D3DError(hr, "the draw failed")
+
+    def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):
+        self._check_alive()
+        n = self._vertex_count(PrimitiveType, PrimitiveCount)
+        limit = self._vertex_limit()
+        if PrimitiveCount == 0:
+            return D3D_OK
+        if StartVertex < 0 or StartVertex + n > limit:
+            raise invalid_call("DrawPrimitive reads vertices %d..%d but the vertex buffers hold %d"
+                               % (StartVertex, StartVertex + n - 1, limit))
+        d = self._desc
+        d.primitive_type = PrimitiveType
+        d.primitive_count = PrimitiveCount
+        d.first_vertex = StartVertex
+        d.index_size = 0
+        d.vertex_limit = limit
+        return self._submit()
+
+    def DrawIndexedPrimitive(self, PrimitiveType, BaseVertexIndex, MinVertexIndex, NumVertices,
+                             startIndex, primCount):
+        """Index k of the draw names vertex BaseVertexIndex + indices[startIndex + k].
+        MinVertexIndex and NumVertices are hints, as on real drivers; every index is still
+        checked against the vertex buffers before anything is read."""
+        self._check_alive()
+        n = self._vertex_count(PrimitiveType, primCount)
+        limit = self._vertex_limit()
+        ib = self._indices
+        if ib is None:
+            raise invalid_call("DrawIndexedPrimitive with no index buffer set (SetIndices)")
+        if ib.released:
+            raise invalid_call("use of a released IDirect3DIndexBuffer9")
+        if primCount == 0 or NumVertices == 0:
+            return D3D_OK          # DXVK: nothing to draw
+        if startIndex < 0 or startIndex + n > ib.index_count:
+            raise invalid_call("DrawIndexedPrimitive reads indices %d..%d but the index buffer holds %d"
+                               % (startIndex, startIndex + n - 1, ib.index_count))
+        d = self._desc
+        d.primitive_type = PrimitiveType
+        d.primitive_count = primCount
+        d.base_vertex = BaseVertexIndex
+        d.index_size = ib.index_size
+        d.indices = ib._cptr + startIndex * ib.index_size
+        d.vertex_limit = limit
+        return self._submit()
+
+    def _with_user_stream(self, data, stride, draw):
+        """Run draw() with user memory as stream 0; afterwards stream 0 is unset (§7.2)."""
+        if stride <= 0:
+            raise invalid_call("VertexStreamZeroStride must be positive (it is %r)" % (stride,))
+        if stride > _MAX_STRIDE:
+            raise invalid_call("stride %r: D3DCAPS9.MaxStreamStride is %d" % (stride, _MAX_STRIDE))
+        buf = _user_buffer(data)
+        user = _UserStream(buf)
+        s = self._desc.streams[0]
+        self._streams[0] = (user, 0, int(stride))
+        s.data = user._cptr
+        s.stride = stride
+        s.size = user._length
+        try:
+            return draw()
+        finally:
+            self._streams[0] = None
+            s.data = ffi.NULL
+
+    def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData, VertexStreamZeroStride):
+        self._check_alive()
+        self._vertex_count(PrimitiveType, PrimitiveCount)
+        return self._with_user_stream(pVertexStreamZeroData, VertexStreamZeroStride,
+                                      lambda: self.DrawPrimitive(PrimitiveType, 0, PrimitiveCount))
+
+    def DrawIndexedPrimitiveUP(self, PrimitiveType, MinVertexIndex, NumVertices, PrimitiveCount,
+                               pIndexData, IndexDataFormat, pVertexStreamZeroData, VertexStreamZeroStride):
+        """Afterwards stream 0 and the index buffer are unset, as in D3D9 (spec digest §7.2)."""
+        self._check_alive()
+        n = self._vertex_count(PrimitiveType, PrimitiveCount)
+        if IndexDataFormat not in (lib.D3DFMT_INDEX16, lib.D3DFMT_INDEX32):
+            raise invalid_call("IndexDataFormat must be D3DFMT_INDEX16 or D3DFMT_INDEX32")
+        isize = 2 if IndexDataFormat == lib.D3DFMT_INDEX16 else 4
+        ibuf = _user_buffer(pIndexData)
+        if len(ibuf) < n * isize:
+            raise invalid_call("pIndexData holds %d indices; the draw needs %d" % (len(ibuf) // isize, n))
+
+        def draw():
+            limit = self._vertex_limit()
+            if PrimitiveCount == 0 or NumVertices == 0:
+                return D3D_OK
+            d = self._desc
+            d.primitive_type = PrimitiveType
+            d.primitive_count = PrimitiveCount
+            d.base_vertex = 0
+            d.index_size = isize
+            d.indices = ffi.cast("uint8_t *", ibuf)
+            d.vertex_limit = limit
+            return self._submit()
+
+        try:
+            return self._with_user_stream(pVertexStreamZeroData, VertexStreamZeroStride, draw)
+        finally:
+            self._indices = None
+
+    def ProcessVertices(self, SrcStartIndex, DestIndex, VertexCount, pDestBuffer, pVertexDecl=None, Flags=0):
+        """Software vertex processing: transform and light VertexCount vertices of the current
+        streams into pDestBuffer, whose FVF must include D3DFVF_XYZRHW (and DIFFUSE and
+        SPECULAR to receive the lit colours)."""
+        self._check_alive()
+        if not isinstance(pDestBuffer, IDirect3DVertexBuffer9):
+            raise invalid_call("ProcessVertices needs a destination IDirect3DVertexBuffer9")
+        pDestBuffer._check_alive()
+        fvf = pDestBuffer._fvf
+        if pVertexDecl is not None:
+            fvf = pVertexDecl._fvf
+        if (fvf & lib.D3DFVF_POSITION_MASK) != lib.D3DFVF_XYZRHW:
+            raise invalid_call("the destination of ProcessVertices must have the FVF D3DFVF_XYZRHW")
+        out = self.process_vertices(SrcStartIndex, VertexCount)
+        elements = elements_from_fvf(fvf)
+        stride = sum(_decl_size(e) for e in elements)
+        if (DestIndex + VertexCount) * stride > pDestBuffer._length:
+            raise invalid_call("the destination buffer holds %d vertices; ProcessVertices writes up to %d"
+                               % (pDestBuffer._length // stride, DestIndex + VertexCount))
+        dst = pDestBuffer._data[DestIndex * stride:(DestIndex + VertexCount) * stride].reshape(VertexCount, stride)
+        for e in elements:
+            if e.Usage == lib.D3DDECLUSAGE_POSITIONT:
+                dst[:, e.Offset:e.Offset + 16] = out["position"].view(np.uint8).reshape(VertexCount, 16)
+            elif e.Usage == lib.D3DDECLUSAGE_COLOR:
+                c = out["diffuse" if e.UsageIndex == 0 else "specular"]
+                packed = _pack_colors(c)
+                dst[:, e.Offset:e.Offset + 4] = packed.view(np.uint8).reshape(VertexCount, 4)
+        return D3D_OK
+
+    def process_vertices(self, SrcStartIndex, VertexCount):
+        """d3d9emu extension: the vertex stage's float results for VertexCount vertices of the
+        current streams, as a dict of numpy arrays: position (x, y, z, rhw in screen space),
+        diffuse and specular (rgba floats in [0, 1])."""
+        self._check_alive()
+        limit = self._vertex_limit()
+        if SrcStartIndex < 0 or VertexCount < 0 or SrcStartIndex + VertexCount > limit:
+            raise invalid_call("ProcessVertices reads vertices %d..%d but the vertex buffers hold %d"
+                               % (SrcStartIndex, SrcStartIndex + VertexCount - 1, limit))
+        d = self._desc
+        d.first_vertex = SrcStartIndex
+        d.index_size = 0
+        d.vertex_limit = limit
+        res = np.zeros((VertexCount, 12), np.float32)
+        if VertexCount:
+            if self._backend is None:
+                hr = lib.d3d9emu_process_vertices(self._ctx, d, VertexCount,
+                                                  ffi.cast("struct d3d9emu_processed_vertex *",
+                                                           ffi.from_buffer(res)))
+            else:
+                hr = self._backend.process_vertices(d, VertexCount, res)
+            if hr != 0:
+                self._raise_draw_error(hr)
+        return {"position": res[:, 0:4], "diffuse": res[:, 4:8], "specular": res[:, 8:12]}
+
+
+def _pack_colors(c):
+    """float rgba in [0, 1] -> D3DCOLOR DWORDs, rounded to nearest."""
+    q = np.floor(np.clip(np.nan_to_num(c), 0.0, 1.0) * 255.0 + 0.5).astype(np.uint32)
+    return (q[:, 3] << 24) | (q[:, 0] << 16) | (q[:, 1] << 8) | q[:, 2]
+
+
+def _decl_size(e):
+    return lib.d3d9emu_decltype_size(e.Type)
+
+
+def _decl_end():
+    from .types import D3DDECL_END
+    return D3DDECL_END()

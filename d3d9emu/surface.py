@@ -1,0 +1,164 @@
+"""IDirect3DSurface9: render targets, depth-stencil surfaces and offscreen plain surfaces.
+
+Pixels live in a numpy uint8 array of Height rows of Pitch bytes, in the D3DFORMAT's memory
+layout (A8R8G8B8: bytes B, G, R, A). LockRect hands that memory out without copying;
+``to_rgba()`` converts to an (H, W, 4) RGBA copy; a surface shows itself in Jupyter as PNG.
+"""
+import io
+
+import numpy as np
+
+from ._ffi import ffi, lib
+from .hresult import D3DError, invalid_call
+from .resource import Unknown
+from .types import D3DLOCKED_RECT, D3DSURFACE_DESC
+
+# Bytes per pixel and numpy element type of the formats surfaces can have.
+FORMATS = {
+    lib.D3DFMT_A8R8G8B8: (4, np.uint32),
+    lib.D3DFMT_X8R8G8B8: (4, np.uint32),
+    lib.D3DFMT_A8B8G8R8: (4, np.uint32),
+    lib.D3DFMT_X8B8G8R8: (4, np.uint32),
+    lib.D3DFMT_R5G6B5: (2, np.uint16),
+    lib.D3DFMT_X1R5G5B5: (2, np.uint16),
+    lib.D3DFMT_A1R5G5B5: (2, np.uint16),
+    lib.D3DFMT_D16: (2, np.uint16),
+    lib.D3DFMT_D16_LOCKABLE: (2, np.uint16),
+    lib.D3DFMT_D24S8: (4, np.uint32),
+    lib.D3DFMT_D24X8: (4, np.uint32),
+    lib.D3DFMT_D32: (4, np.uint32),
+    lib.D3DFMT_D32F_LOCKABLE: (4, np.float32),
+}
+RENDER_TARGET_FORMATS = (lib.D3DFMT_A8R8G8B8, lib.D3DFMT_X8R8G8B8)
+DEPTH_FORMATS = (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE, lib.D3DFMT_D24S8, lib.D3DFMT_D24X8,
+                 lib.D3DFMT_D32, lib.D3DFMT_D32F_LOCKABLE)
+
+
+def format_name(fmt):
+    for name in dir(lib):
+        if name.startswith("D3DFMT_") and getattr(lib, name) == fmt:
+            return name
+    return str(fmt)
+
+
+class IDirect3DSurface9(Unknown):
+    _interface = "IDirect3DSurface9"
+
+    def __init__(self, device, width, height, fmt, usage, pool):
+        super().__init__()
+        if fmt not in FORMATS:
+            raise D3DError(lib.D3DERR_NOTAVAILABLE, "surface format %s is not supported" % format_name(fmt))
+        if not (1 <= width <= lib.D3D9EMU_MAX_TARGET_SIZE and 1 <= height <= lib.D3D9EMU_MAX_TARGET_SIZE):
+            raise invalid_call("surface of %dx%d: sizes must be 1..%d"
+                               % (width, height, lib.D3D9EMU_MAX_TARGET_SIZE))
+        self._device = device
+        self.width, self.height, self.format = int(width), int(height), int(fmt)
+        self._usage, self._pool = int(usage), int(pool)
+        self.bpp, dtype = FORMATS[fmt]
+        self.pitch = (self.width * self.bpp + 3) & ~3
+        self.dtype = np.dtype(dtype)
+        self._data = np.zeros((self.height, self.pitch), np.uint8)
+        self._keep = ffi.from_buffer(self._data)
+        self._cptr = ffi.cast("uint8_t *", self._keep)
+        self._locked = False
+
+    @property
+    def is_depth(self):
+        return self.format in DEPTH_FORMATS
+
+    def pixels(self):
+        """The pixels as an (H, W) array of the format's element type: a view, not a copy."""
+        return self._data[:, :self.width * self.bpp].view(self.dtype)
+
+    def GetDesc(self):
+        self._check_alive()
+        return D3DSURFACE_DESC(self.format, lib.D3DRTYPE_SURFACE, self._usage, self._pool,
+                               lib.D3DMULTISAMPLE_NONE, 0, self.width, self.height)
+
+    def LockRect(self, pRect=None, Flags=0):
+        """-> D3DLOCKED_RECT with Pitch and pBits, a writable uint8 (rows, bytes) view starting
+        at the rectangle's top-left pixel. A surface cannot be locked twice (Wine)."""
+        self._check_alive()
+        if self._locked:
+            raise invalid_call("LockRect of a surface that is already locked")
+        if pRect is None:
+            bits = self._data
+        else:
+            l, t, r, b = pRect.left, pRect.top, pRect.right, pRect.bottom
+            if not (0 <= l < r <= self.width and 0 <= t < b <= self.height):
+                raise invalid_call("LockRect rectangle (%d, %d, %d, %d) is outside the %dx%d surface"
+                                   % (l, t, r, b, self.width, self.height))
+            bits = self._data[t:b, l * self.bpp:r * self.bpp]
+        self._locked = True
+        return D3DLOCKED_RECT(self.pitch, bits)
+
+    def UnlockRect(self):
+        self._check_alive()
+        if not self._locked:
+            raise invalid_call("UnlockRect of a surface that is not locked")
+        self._locked = False
+        return lib.D3D_OK
+
+    def GetDevice(self):
+        self._check_alive()
+        self._device.AddRef()
+        return self._device
+
+    def GetContainer(self, riid=None):
+        self._check_alive()
+        self._device.AddRef()
+        return self._device
+
+    def to_rgba(self):
+        """An (H, W, 4) uint8 RGBA copy of a colour surface (X8 formats read alpha as 255)."""
+        self._check_alive()
+        px = self.pixels()
+        f = self.format
+        if f in (lib.D3DFMT_A8R8G8B8, lib.D3DFMT_X8R8G8B8):
+            b = px.view(np.uint8).reshape(self.height, self.width, 4)
+            out = b[:, :, [2, 1, 0, 3]].copy()
+        elif f in (lib.D3DFMT_A8B8G8R8, lib.D3DFMT_X8B8G8R8):
+            out = px.view(np.uint8).reshape(self.height, self.width, 4).copy()
+        elif f == lib.D3DFMT_R5G6B5:
+            p = px.astype(np.uint32)
+            out = np.empty((self.height, self.width, 4), np.uint8)
+            out[..., 0] = ((p >> 11) & 31) * 255 // 31
+            out[..., 1] = ((p >> 5) & 63) * 255 // 63
+            out[..., 2] = (p & 31) * 255 // 31
+            out[..., 3] = 255
+            return out
+        elif f in (lib.D3DFMT_X1R5G5B5, lib.D3DFMT_A1R5G5B5):
+            p = px.astype(np.uint32)
+            out = np.empty((self.height, self.width, 4), np.uint8)
+            out[..., 0] = ((p >> 10) & 31) * 255 // 31
+            out[..., 1] = ((p >> 5) & 31) * 255 // 31
+            out[..., 2] = (p & 31) * 255 // 31
+            out[..., 3] = np.where((p >> 15) & 1, 255, 0) if f == lib.D3DFMT_A1R5G5B5 else 255
+            return out
+        else:
+            raise invalid_call("to_rgba of a %s surface: only colour surfaces convert to RGBA"
+                               % format_name(f))
+        if f in (lib.D3DFMT_X8R8G8B8, lib.D3DFMT_X8B8G8R8):
+            out[..., 3] = 255
+        return out
+
+    def to_depth(self):
+        """Depth values in [0, 1] as float64 (H, W) of a depth-stencil surface."""
+        self._check_alive()
+        px = self.pixels()
+        f = self.format
+        if f in (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE):
+            return px / 65535.0
+        if f in (lib.D3DFMT_D24S8, lib.D3DFMT_D24X8):
+            return (px >> 8) / 16777215.0
+        if f == lib.D3DFMT_D32:
+            return px / 4294967295.0
+        if f == lib.D3DFMT_D32F_LOCKABLE:
+            return px.astype(np.float64)
+        raise invalid_call("to_depth of a %s surface: not a depth format" % format_name(f))
+
+    def _repr_png_(self):
+        from PIL import Image
+        buf = io.BytesIO()
+        Image.fromarray(self.to_rgba(), "RGBA").save(buf, "PNG")
+        return buf.getvalue()
