@@ -28,7 +28,7 @@ struct d3d9emu_stats *d3d9emu_context_stats(struct d3d9emu_context *c)
     return &((struct context *)c)->stats;
 }
 
-const struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *c)
+struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *c)
 {
     return &((struct context *)c)->error;
 }

@@ -120,7 +120,7 @@ struct d3d9emu_context *d3d9emu_context_new(void);
 void d3d9emu_context_free(struct d3d9emu_context *ctx);
 struct d3d9emu_state *d3d9emu_context_state(struct d3d9emu_context *ctx);
 struct d3d9emu_stats *d3d9emu_context_stats(struct d3d9emu_context *ctx);
-const struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *ctx);
+struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *ctx);
 void d3d9emu_state_reset(struct d3d9emu_state *s, uint32_t zenable, uint32_t width, uint32_t height);
 int d3d9emu_render_state_known(uint32_t rs);
 uint32_t d3d9emu_decltype_size(uint32_t type);
