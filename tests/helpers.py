@@ -1,0 +1,73 @@
+"""Test helpers: devices, pre-transformed vertices, probes."""
+import numpy as np
+
+from d3d9emu import *  # noqa: F401,F403
+
+TL_FVF = D3DFVF_XYZRHW | D3DFVF_DIFFUSE
+TL_DTYPE = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rhw", "<f4"), ("color", "<u4")])
+
+
+def make_device(width=64, height=64, fmt=D3DFMT_A8R8G8B8, depth=D3DFMT_D24S8,
+                devtype=D3DDEVTYPE_HAL):
+    d3d = Direct3DCreate9(D3D_SDK_VERSION)
+    pp = D3DPRESENT_PARAMETERS()
+    pp.BackBufferWidth = width
+    pp.BackBufferHeight = height
+    pp.BackBufferFormat = fmt
+    pp.BackBufferCount = 1
+    pp.SwapEffect = D3DSWAPEFFECT_DISCARD
+    pp.Windowed = True
+    pp.EnableAutoDepthStencil = depth is not None
+    pp.AutoDepthStencilFormat = depth if depth is not None else D3DFMT_UNKNOWN
+    return d3d.CreateDevice(D3DADAPTER_DEFAULT, devtype, None, D3DCREATE_HARDWARE_VERTEXPROCESSING, pp)
+
+
+def tl_vertices(points, colors=0xFFFFFFFF, z=0.5, rhw=1.0):
+    """Pre-transformed vertices: points is a sequence of (x, y) or (x, y, z[, rhw])."""
+    pts = np.asarray(points, np.float64)
+    v = np.zeros(len(pts), TL_DTYPE)
+    v["x"], v["y"] = pts[:, 0], pts[:, 1]
+    v["z"] = pts[:, 2] if pts.shape[1] > 2 else z
+    v["rhw"] = pts[:, 3] if pts.shape[1] > 3 else rhw
+    v["color"] = colors
+    return v
+
+
+def draw_tl(dev, prim, verts, count=None, indices=None):
+    dev.SetFVF(TL_FVF)
+    if count is None:
+        n = len(verts) if indices is None else len(indices)
+        count = {D3DPT_TRIANGLELIST: n // 3, D3DPT_TRIANGLESTRIP: n - 2, D3DPT_TRIANGLEFAN: n - 2,
+                 D3DPT_LINELIST: n // 2, D3DPT_LINESTRIP: n - 1, D3DPT_POINTLIST: n}[prim]
+    if indices is None:
+        return dev.DrawPrimitiveUP(prim, count, verts, TL_DTYPE.itemsize)
+    idx = np.asarray(indices, np.uint16)
+    return dev.DrawIndexedPrimitiveUP(prim, 0, len(verts), count, idx, D3DFMT_INDEX16, verts,
+                                      TL_DTYPE.itemsize)
+
+
+def frame(dev):
+    """The back buffer as (H, W, 4) RGBA."""
+    return dev.GetBackBuffer(0, 0, D3DBACKBUFFER_TYPE_MONO).to_rgba()
+
+
+def clear(dev, color=0xFF000000, z=1.0):
+    flags = D3DCLEAR_TARGET | (D3DCLEAR_ZBUFFER if dev._depth is not None else 0)
+    dev.Clear(0, None, flags, color, z, 0)
+
+
+def count_mode(dev):
+    """Additive blending of blue = 1/255 per fragment: the blue channel counts coverage."""
+    dev.SetRenderState(D3DRS_ALPHABLENDENABLE, TRUE)
+    dev.SetRenderState(D3DRS_SRCBLEND, D3DBLEND_ONE)
+    dev.SetRenderState(D3DRS_DESTBLEND, D3DBLEND_ONE)
+    dev.SetRenderState(D3DRS_ZENABLE, D3DZB_FALSE)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    clear(dev, 0x00000000)
+
+
+COUNT_COLOR = 0x00000001
+
+
+def coverage(dev):
+    return frame(dev)[:, :, 2].astype(int)
