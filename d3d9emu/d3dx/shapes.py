@@ -14,9 +14,9 @@ wrapper maps that to D3DERR_INVALIDCALL.
 Box, polygon, sphere, cylinder and torus reproduce the vertex and face order of
 native D3DX / Wine (spec §8.1-8.5), including float32 arithmetic: angles of the
 sphere, cylinder and torus advance by repeated float32 addition (``angle += step``),
-the polygon uses ``i * step``. sinf/cosf are taken as the correctly rounded float32
-results (computed in float64, then rounded), so the output does not depend on the
-platform's libm; C's sinf agrees to within an ulp.
+the polygon uses ``i * step``. sinf/cosf are computed in float64 and rounded to
+float32 (in effect the correctly rounded results), so the output does not depend on
+the platform's libm; a C sinf agrees to within an ulp (spec §8: compare with ~1e-5).
 
 The teapot is tessellated here from Newell's Bezier patches; D3DX's own teapot
 counts are unverified (spec §8.6), so it is not claimed to match them.
