@@ -110,6 +110,9 @@ class IDirect3DDevice9(Unknown):
         self._stats = lib.d3d9emu_context_stats(self._ctx)
         self._err = lib.d3d9emu_context_error(self._ctx)
         self._desc = ffi.new("struct d3d9emu_draw *")
+        self._matrix_slots = {lib.D3DTS_WORLD: ffi.addressof(self._state, "world"),
+                              lib.D3DTS_VIEW: ffi.addressof(self._state, "view"),
+                              lib.D3DTS_PROJECTION: ffi.addressof(self._state, "projection")}
         if os.environ.get("D3D9EMU_FORCE_GENERIC"):
             self._state.options |= lib.D3D9EMU_OPT_FORCE_GENERIC
         if devtype == lib.D3DDEVTYPE_REF:
@@ -502,12 +505,9 @@ class IDirect3DDevice9(Unknown):
 
     # ---------------------------------------------------------------- transforms
     def _transform_slot(self, State):
-        if State == lib.D3DTS_WORLD:
-            return self._state.world
-        if State == lib.D3DTS_VIEW:
-            return self._state.view
-        if State == lib.D3DTS_PROJECTION:
-            return self._state.projection
+        slot = self._matrix_slots.get(State)
+        if slot is not None:
+            return slot
         if lib.D3DTS_TEXTURE0 <= State <= lib.D3DTS_TEXTURE7 or 256 < State < 512:
             return None
         raise invalid_call("transform state %r is not a D3DTRANSFORMSTATETYPE" % (State,))

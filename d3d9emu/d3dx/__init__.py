@@ -1,8 +1,10 @@
 """The D3DX helpers the textbooks use: math, colours, meshes, image saving, effects."""
 from .image import D3DXSaveSurfaceToFile
+from .mesh import *  # noqa: F401,F403
+from .mesh import __all__ as _mesh_all
 from ..vertexdecl import elements_from_fvf as _elements_from_fvf, fvf_vertex_size as _fvf_vertex_size
 
-__all__ = ["D3DXSaveSurfaceToFile", "D3DXGetFVFVertexSize", "D3DXDeclaratorFromFVF"]
+__all__ = ["D3DXSaveSurfaceToFile", "D3DXGetFVFVertexSize", "D3DXDeclaratorFromFVF"] + _mesh_all
 
 
 def D3DXGetFVFVertexSize(FVF):
