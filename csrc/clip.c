@@ -71,6 +71,7 @@ static int culled(const struct derived *d, int64_t area)
 
 static int64_t snapped_area(const struct pvert *a, const struct pvert *b, const struct pvert *c)
 {
+    if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy) || !screen_ok(c->sx, c->sy)) return 0;
     int64_t x0 = snap(a->sx), y0 = snap(a->sy), x1 = snap(b->sx), y1 = snap(b->sy);
     int64_t x2 = snap(c->sx), y2 = snap(c->sy);
     return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);

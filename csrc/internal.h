@@ -22,14 +22,15 @@
 #define VARY_DIFFUSE 0
 #define VARY_SPECULAR 4
 
-/* Clip-code bits: which plane of the clip volume a vertex is outside of. */
-#define CLIP_NEAR 0x01    /* z < 0 */
-#define CLIP_FAR 0x02     /* z > w */
-#define CLIP_LEFT 0x04    /* beyond the guard band, x */
-#define CLIP_RIGHT 0x08
-#define CLIP_BOTTOM 0x10  /* beyond the guard band, y */
-#define CLIP_TOP 0x20
-#define CLIP_W 0x40       /* w below the smallest positive w */
+/* Clip-code bits: which plane of the clip volume a vertex is outside of. The w plane comes
+ * first: a cut made at tiny w must still be bounded by the guard-band planes that follow. */
+#define CLIP_W 0x01       /* w below the smallest positive w */
+#define CLIP_NEAR 0x02    /* z < 0 */
+#define CLIP_FAR 0x04     /* z > w */
+#define CLIP_LEFT 0x08    /* beyond the guard band, x */
+#define CLIP_RIGHT 0x10
+#define CLIP_BOTTOM 0x20  /* beyond the guard band, y */
+#define CLIP_TOP 0x40
 #define CLIP_PLANES 7
 #define CLIP_INVALID 0x80 /* NaN or infinite: primitives using it are dropped */
 
@@ -183,13 +184,13 @@ static inline void project_vertex(const struct derived *d, struct pvert *p)
 static inline double plane_distance(const struct derived *d, int i, const double c[4])
 {
     switch (i) {
-    case 0: return c[2];                     /* near: z >= 0 */
-    case 1: return c[3] - c[2];              /* far: z <= w */
-    case 2: return c[0] - d->gb_xlo * c[3];
-    case 3: return d->gb_xhi * c[3] - c[0];
-    case 4: return c[1] - d->gb_ylo * c[3];
-    case 5: return d->gb_yhi * c[3] - c[1];
-    default: return c[3] - W_EPSILON;        /* w > 0 */
+    case 0: return c[3] - W_EPSILON;         /* w > 0 */
+    case 1: return c[2];                     /* near: z >= 0 */
+    case 2: return c[3] - c[2];              /* far: z <= w */
+    case 3: return c[0] - d->gb_xlo * c[3];
+    case 4: return d->gb_xhi * c[3] - c[0];
+    case 5: return c[1] - d->gb_ylo * c[3];
+    default: return d->gb_yhi * c[3] - c[1];
     }
 }
 
@@ -213,6 +214,14 @@ static inline float state_float(const struct d3d9emu_state *s, int rs)
     float f;
     memcpy(&f, &s->rs[rs], 4);
     return f;
+}
+
+/* Screen positions setup accepts: the guard band, with room for rounding. Anything else
+ * (which clipping should never produce) is dropped rather than overflow the fixed point. */
+static inline int screen_ok(double sx, double sy)
+{
+    const double lim = 2.0 * D3D9EMU_GUARD_BAND;
+    return fabs(sx) <= lim && fabs(sy) <= lim;   /* false for NaN */
 }
 
 static inline int64_t snap(double s)

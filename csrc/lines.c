@@ -26,6 +26,7 @@ static void raster_line(struct context *ctx, const struct pvert *a, const struct
 {
     const struct derived *d = &ctx->d;
     const int nv = d->nv;
+    if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy)) return;
     int64_t X0 = snap(a->sx), Y0 = snap(a->sy), X1 = snap(b->sx), Y1 = snap(b->sy);
     int64_t DX = X1 - X0, DY = Y1 - Y0;
     int64_t adx = DX < 0 ? -DX : DX, ady = DY < 0 ? -DY : DY;
@@ -119,7 +120,7 @@ void draw_point(struct context *ctx, const struct pvert *p, const float *var)
     if (size < d->point_min) size = d->point_min;
     if (size > d->point_max) size = d->point_max;
     if (size > D3D9EMU_MAX_POINT_SIZE) size = D3D9EMU_MAX_POINT_SIZE;
-    if (!(size > 0.0f)) return;
+    if (!(size > 0.0f) || !screen_ok(p->sx, p->sy)) return;
     int64_t half = (int64_t)floor((double)size * HALF_SUBPIX + 0.5);
     int64_t X = snap(p->sx), Y = snap(p->sy);
     int64_t i0 = -floordiv64(-(X - half), SUBPIX), i1 = -floordiv64(-(X + half), SUBPIX) - 1;

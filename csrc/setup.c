@@ -64,6 +64,7 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     const struct derived *d = &ctx->d;
     int64_t X[3], Y[3];
     for (int i = 0; i < 3; i++) {
+        if (!screen_ok(v[i]->sx, v[i]->sy)) return;
         X[i] = snap(v[i]->sx);
         Y[i] = snap(v[i]->sy);
     }

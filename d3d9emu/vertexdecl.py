@@ -51,7 +51,7 @@ def elements_from_fvf(fvf):
         add(lib.D3DDECLTYPE_FLOAT4, lib.D3DDECLUSAGE_POSITION)
     elif lib.D3DFVF_XYZB1 <= pos <= lib.D3DFVF_XYZB5 and not pos & 1:
         add(lib.D3DDECLTYPE_FLOAT3, lib.D3DDECLUSAGE_POSITION)
-        nb = (pos - lib.D3DFVF_XYZ) // 2
+        nb = (pos - lib.D3DFVF_XYZRHW) // 2     # XYZB1 = 6 -> 1 ... XYZB5 = 0xE -> 5
         last_beta = fvf & (lib.D3DFVF_LASTBETA_UBYTE4 | lib.D3DFVF_LASTBETA_D3DCOLOR)
         weights = nb - 1 if last_beta else nb
         if weights:
