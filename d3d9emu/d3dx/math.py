@@ -11,9 +11,10 @@ of the D3DX classes, the plain C structures (``light.Direction``), or short sequ
 
 Numerics (spec §1 "all math is IEEE float32"): components are read from their float32 fields
 and combined in Python floats (IEEE double); every result is rounded to float32 where it is
-stored (a c_float field) or returned as a FLOAT. Angle arguments are rounded to float32 first,
-as a C ``FLOAT`` parameter would be, because a sine or cosine of a double angle visibly differs
-(cos(pi/2) is 6e-17 in double but -4.37e-8 for the float angle D3DX sees). A single operation
+stored (a c_float field) or returned as a FLOAT. Scalar arguments (angles, scale factors,
+aspect, zn, zf, ...) are rounded to float32 on entry, as the C ``FLOAT`` parameter would be:
+a sine of a double angle visibly differs (cos(pi/2) is 6e-17 in double but -4.37e-8 for the
+float angle D3DX sees), and 4/3 is not the same aspect as 4/3.0f. A single operation
 (a+b, a*b, a/b, sqrt) is therefore bit-identical to float32 arithmetic; longer expressions
 (dot products, matrix products) can differ from native D3DX by about one ulp, in the direction
 of more accuracy. Division follows C, not Python: x/0 gives inf or NaN, never ZeroDivisionError.
@@ -294,7 +295,7 @@ class _FloatTuple:
     def __mul__(self, s):
         if not _is_scalar(s):
             return NotImplemented
-        s = float(s)
+        s = _f32(s)
         return self._make(tuple(v * s for v in self._S.unpack_from(self)))
 
     __rmul__ = __mul__
@@ -322,7 +323,7 @@ class _FloatTuple:
     def __imul__(self, s):
         if not _is_scalar(s):
             return NotImplemented
-        s = float(s)
+        s = _f32(s)
         _pack(self._S, self, tuple(v * s for v in self._S.unpack_from(self)))
         return self
 
@@ -544,7 +545,7 @@ class D3DXMATRIX(D3DMATRIX):
             return D3DXMatrixMultiply(None, self, o)
         if not _is_scalar(o):
             return NotImplemented
-        s = float(o)
+        s = _f32(o)
         return self._make(tuple(v * s for v in _F16.unpack_from(self)))
 
     def __rmul__(self, o):
@@ -552,7 +553,7 @@ class D3DXMATRIX(D3DMATRIX):
             return D3DXMatrixMultiply(None, o, self)
         if not _is_scalar(o):
             return NotImplemented
-        s = float(o)
+        s = _f32(o)
         return self._make(tuple(v * s for v in _F16.unpack_from(self)))
 
     def __imul__(self, o):
@@ -560,7 +561,7 @@ class D3DXMATRIX(D3DMATRIX):
             return D3DXMatrixMultiply(self, self, o)
         if not _is_scalar(o):
             return NotImplemented
-        s = float(o)
+        s = _f32(o)
         _pack(_F16, self, tuple(v * s for v in _F16.unpack_from(self)))
         return self
 
@@ -668,6 +669,7 @@ def D3DXVec2Subtract(pOut, pV1, pV2):
 
 
 def D3DXVec2Scale(pOut, pV, s):
+    s = _f32(s)
     x, y = _xy(pV)
     return _out2(pOut, x * s, y * s)
 
@@ -704,6 +706,7 @@ def D3DXVec2Normalize(pOut, pV):
 
 
 def D3DXVec2Lerp(pOut, pV1, pV2, s):
+    s = _f32(s)
     ax, ay = _xy(pV1)
     bx, by = _xy(pV2)
     return _out2(pOut, ax + s * (bx - ax), ay + s * (by - ay))
@@ -760,6 +763,7 @@ def D3DXVec3Subtract(pOut, pV1, pV2):
 
 
 def D3DXVec3Scale(pOut, pV, s):
+    s = _f32(s)
     x, y, z = _xyz(pV)
     return _out3(pOut, x * s, y * s, z * s)
 
@@ -795,6 +799,7 @@ def D3DXVec3Normalize(pOut, pV):
 
 
 def D3DXVec3Lerp(pOut, pV1, pV2, s):
+    s = _f32(s)
     ax, ay, az = _xyz(pV1)
     bx, by, bz = _xyz(pV2)
     return _out3(pOut, ax + s * (bx - ax), ay + s * (by - ay), az + s * (bz - az))
@@ -888,6 +893,7 @@ def D3DXVec4Subtract(pOut, pV1, pV2):
 
 
 def D3DXVec4Scale(pOut, pV, s):
+    s = _f32(s)
     x, y, z, w = _xyzw(pV)
     return _out4(pOut, x * s, y * s, z * s, w * s)
 
@@ -917,6 +923,7 @@ def D3DXVec4Normalize(pOut, pV):
 
 
 def D3DXVec4Lerp(pOut, pV1, pV2, s):
+    s = _f32(s)
     ax, ay, az, aw = _xyzw(pV1)
     bx, by, bz, bw = _xyzw(pV2)
     return _out4(pOut, ax + s * (bx - ax), ay + s * (by - ay), az + s * (bz - az),
@@ -975,38 +982,47 @@ def _barycentric(read, write, pOut, pV1, pV2, pV3, f, g):
 
 
 def D3DXVec2Hermite(pOut, pV1, pT1, pV2, pT2, s):
+    s = _f32(s)
     return _hermite(_xy, _out2, pOut, pV1, pT1, pV2, pT2, s)
 
 
 def D3DXVec3Hermite(pOut, pV1, pT1, pV2, pT2, s):
+    s = _f32(s)
     return _hermite(_xyz, _out3, pOut, pV1, pT1, pV2, pT2, s)
 
 
 def D3DXVec4Hermite(pOut, pV1, pT1, pV2, pT2, s):
+    s = _f32(s)
     return _hermite(_xyzw, _out4, pOut, pV1, pT1, pV2, pT2, s)
 
 
 def D3DXVec2CatmullRom(pOut, pV0, pV1, pV2, pV3, s):
+    s = _f32(s)
     return _catmull_rom(_xy, _out2, pOut, pV0, pV1, pV2, pV3, s)
 
 
 def D3DXVec3CatmullRom(pOut, pV0, pV1, pV2, pV3, s):
+    s = _f32(s)
     return _catmull_rom(_xyz, _out3, pOut, pV0, pV1, pV2, pV3, s)
 
 
 def D3DXVec4CatmullRom(pOut, pV0, pV1, pV2, pV3, s):
+    s = _f32(s)
     return _catmull_rom(_xyzw, _out4, pOut, pV0, pV1, pV2, pV3, s)
 
 
 def D3DXVec2BaryCentric(pOut, pV1, pV2, pV3, f, g):
+    f, g = _f32(f), _f32(g)
     return _barycentric(_xy, _out2, pOut, pV1, pV2, pV3, f, g)
 
 
 def D3DXVec3BaryCentric(pOut, pV1, pV2, pV3, f, g):
+    f, g = _f32(f), _f32(g)
     return _barycentric(_xyz, _out3, pOut, pV1, pV2, pV3, f, g)
 
 
 def D3DXVec4BaryCentric(pOut, pV1, pV2, pV3, f, g):
+    f, g = _f32(f), _f32(g)
     return _barycentric(_xyzw, _out4, pOut, pV1, pV2, pV3, f, g)
 
 
@@ -1231,56 +1247,66 @@ def _projection(pOut, m00, m11, m20, m21, m22, m23, m32, m33):
 
 def D3DXMatrixPerspectiveFovLH(pOut, fovy, Aspect, zn, zf):
     """Spec §1.2: yS = 1/tanf(fovy/2), xS = yS/aspect."""
+    fovy, Aspect, zn, zf = _f32(fovy), _f32(Aspect), _f32(zn), _f32(zf)
     ys = _f32(_div(1.0, _tan(_f32(fovy) / 2.0)))
     return _projection(pOut, _div(ys, Aspect), ys, 0.0, 0.0, _div(zf, zf - zn), 1.0,
                        _div(zn * zf, zn - zf), 0.0)
 
 
 def D3DXMatrixPerspectiveFovRH(pOut, fovy, Aspect, zn, zf):
+    fovy, Aspect, zn, zf = _f32(fovy), _f32(Aspect), _f32(zn), _f32(zf)
     ys = _f32(_div(1.0, _tan(_f32(fovy) / 2.0)))
     return _projection(pOut, _div(ys, Aspect), ys, 0.0, 0.0, _div(zf, zn - zf), -1.0,
                        _div(zn * zf, zn - zf), 0.0)
 
 
 def D3DXMatrixPerspectiveLH(pOut, w, h, zn, zf):
+    w, h, zn, zf = _f32(w), _f32(h), _f32(zn), _f32(zf)
     return _projection(pOut, _div(2.0 * zn, w), _div(2.0 * zn, h), 0.0, 0.0,
                        _div(zf, zf - zn), 1.0, _div(zn * zf, zn - zf), 0.0)
 
 
 def D3DXMatrixPerspectiveRH(pOut, w, h, zn, zf):
+    w, h, zn, zf = _f32(w), _f32(h), _f32(zn), _f32(zf)
     return _projection(pOut, _div(2.0 * zn, w), _div(2.0 * zn, h), 0.0, 0.0,
                        _div(zf, zn - zf), -1.0, _div(zn * zf, zn - zf), 0.0)
 
 
 def D3DXMatrixPerspectiveOffCenterLH(pOut, l, r, b, t, zn, zf):
+    l, r, b, t, zn, zf = _f32(l), _f32(r), _f32(b), _f32(t), _f32(zn), _f32(zf)
     return _projection(pOut, _div(2.0 * zn, r - l), _div(2.0 * zn, t - b),
                        _div(l + r, l - r), _div(t + b, b - t), _div(zf, zf - zn), 1.0,
                        _div(zn * zf, zn - zf), 0.0)
 
 
 def D3DXMatrixPerspectiveOffCenterRH(pOut, l, r, b, t, zn, zf):
+    l, r, b, t, zn, zf = _f32(l), _f32(r), _f32(b), _f32(t), _f32(zn), _f32(zf)
     return _projection(pOut, _div(2.0 * zn, r - l), _div(2.0 * zn, t - b),
                        _div(l + r, r - l), _div(t + b, t - b), _div(zf, zn - zf), -1.0,
                        _div(zn * zf, zn - zf), 0.0)
 
 
 def D3DXMatrixOrthoLH(pOut, w, h, zn, zf):
+    w, h, zn, zf = _f32(w), _f32(h), _f32(zn), _f32(zf)
     return _outm(pOut, (_div(2.0, w), 0.0, 0.0, 0.0, 0.0, _div(2.0, h), 0.0, 0.0,
                         0.0, 0.0, _div(1.0, zf - zn), 0.0, 0.0, 0.0, _div(zn, zn - zf), 1.0))
 
 
 def D3DXMatrixOrthoRH(pOut, w, h, zn, zf):
+    w, h, zn, zf = _f32(w), _f32(h), _f32(zn), _f32(zf)
     return _outm(pOut, (_div(2.0, w), 0.0, 0.0, 0.0, 0.0, _div(2.0, h), 0.0, 0.0,
                         0.0, 0.0, _div(1.0, zn - zf), 0.0, 0.0, 0.0, _div(zn, zn - zf), 1.0))
 
 
 def D3DXMatrixOrthoOffCenterLH(pOut, l, r, b, t, zn, zf):
+    l, r, b, t, zn, zf = _f32(l), _f32(r), _f32(b), _f32(t), _f32(zn), _f32(zf)
     return _outm(pOut, (_div(2.0, r - l), 0.0, 0.0, 0.0, 0.0, _div(2.0, t - b), 0.0, 0.0,
                         0.0, 0.0, _div(1.0, zf - zn), 0.0,
                         _div(l + r, l - r), _div(t + b, b - t), _div(zn, zn - zf), 1.0))
 
 
 def D3DXMatrixOrthoOffCenterRH(pOut, l, r, b, t, zn, zf):
+    l, r, b, t, zn, zf = _f32(l), _f32(r), _f32(b), _f32(t), _f32(zn), _f32(zf)
     return _outm(pOut, (_div(2.0, r - l), 0.0, 0.0, 0.0, 0.0, _div(2.0, t - b), 0.0, 0.0,
                         0.0, 0.0, _div(1.0, zn - zf), 0.0,
                         _div(l + r, l - r), _div(t + b, b - t), _div(zn, zn - zf), 1.0))
@@ -1411,6 +1437,7 @@ def D3DXQuaternionRotationMatrix(pOut, pM):
 
 def D3DXQuaternionSlerp(pOut, pQ1, pQ2, t):
     """Spherical interpolation along the shorter arc (q2 is negated when q1·q2 < 0)."""
+    t = _f32(t)
     x1, y1, z1, w1 = _xyzw(pQ1)
     x2, y2, z2, w2 = _xyzw(pQ2)
     dot = x1 * x2 + y1 * y2 + z1 * z2 + w1 * w2
@@ -1451,6 +1478,7 @@ def D3DXPlaneDotNormal(pP, pV):
 
 
 def D3DXPlaneScale(pOut, pP, s):
+    s = _f32(s)
     a, b, c, d = _abcd(pP)
     return _outp(pOut, a * s, b * s, c * s, d * s)
 
@@ -1520,6 +1548,7 @@ def D3DXColorSubtract(pOut, pC1, pC2):
 
 
 def D3DXColorScale(pOut, pC, s):
+    s = _f32(s)
     r, g, b, a = _rgba(pC)
     return _outc(pOut, r * s, g * s, b * s, a * s)
 
@@ -1532,6 +1561,7 @@ def D3DXColorModulate(pOut, pC1, pC2):
 
 def D3DXColorLerp(pOut, pC1, pC2, s):
     """c1 + s·(c2 - c1)."""
+    s = _f32(s)
     r1, g1, b1, a1 = _rgba(pC1)
     r2, g2, b2, a2 = _rgba(pC2)
     return _outc(pOut, r1 + s * (r2 - r1), g1 + s * (g2 - g1), b1 + s * (b2 - b1),
@@ -1546,12 +1576,14 @@ def D3DXColorNegative(pOut, pC):
 
 def D3DXColorAdjustContrast(pOut, pC, c):
     """0.5 + c·(x - 0.5) per colour channel; alpha kept."""
+    c = _f32(c)
     r, g, b, a = _rgba(pC)
     return _outc(pOut, 0.5 + c * (r - 0.5), 0.5 + c * (g - 0.5), 0.5 + c * (b - 0.5), a)
 
 
 def D3DXColorAdjustSaturation(pOut, pC, s):
     """grey + s·(x - grey) with grey = 0.2125 r + 0.7154 g + 0.0721 b; alpha kept."""
+    s = _f32(s)
     r, g, b, a = _rgba(pC)
     grey = r * 0.2125 + g * 0.7154 + b * 0.0721
     return _outc(pOut, grey + s * (r - grey), grey + s * (g - grey), grey + s * (b - grey), a)
