@@ -29,6 +29,7 @@ import struct
 
 import numpy as np
 
+from ..constants import D3DCOLOR_XRGB
 from ..types import (D3DCOLORVALUE, D3DMATRIX, D3DVECTOR, D3DXPLANE_BASE, D3DXQUATERNION_BASE,
                      D3DXVECTOR2_BASE, D3DXVECTOR4_BASE)
 
@@ -111,14 +112,15 @@ def _coord(x, y, z, m):
 
 
 # ---------------------------------------------------------------------------------------------
-# reading inputs: any structure with the right field names, else a sequence
+# reading inputs: any structure with the right field names, else a sequence (whose items
+# become Python floats, so numpy float32 items do not drag float32 arithmetic along)
 
 def _xy(v):
     try:
         return v.x, v.y
     except AttributeError:
         x, y = v
-        return x, y
+        return float(x), float(y)
 
 
 def _xyz(v):
@@ -126,7 +128,7 @@ def _xyz(v):
         return v.x, v.y, v.z
     except AttributeError:
         x, y, z = v
-        return x, y, z
+        return float(x), float(y), float(z)
 
 
 def _xyzw(v):
@@ -134,7 +136,7 @@ def _xyzw(v):
         return v.x, v.y, v.z, v.w
     except AttributeError:
         x, y, z, w = v
-        return x, y, z, w
+        return float(x), float(y), float(z), float(w)
 
 
 def _rgba(c):
@@ -142,7 +144,7 @@ def _rgba(c):
         return c.r, c.g, c.b, c.a
     except AttributeError:
         r, g, b, a = c
-        return r, g, b, a
+        return float(r), float(g), float(b), float(a)
 
 
 def _abcd(p):
@@ -150,7 +152,7 @@ def _abcd(p):
         return p.a, p.b, p.c, p.d
     except AttributeError:
         a, b, c, d = p
-        return a, b, c, d
+        return float(a), float(b), float(c), float(d)
 
 
 def _m16(M):
@@ -236,15 +238,20 @@ def _outm(out, vals):
 # the value classes
 
 class _FloatTuple:
-    """Operators shared by the D3DX value types (d3dx9math.inl): component-wise + and -,
-    * and / by a scalar, == and != over all components, and sequence access.
+    """What the D3DX value types share: == and != over all components, sequence access,
+    repr. The arithmetic comes from _arithmetic() below.
 
     Subclasses set _S (a struct.Struct of their floats), _N, _NAMES and _FAMILY (the C layout
     whose instances count as the same kind of value)."""
 
     __hash__ = None  # mutable and compared by value
+    # numpy scalars defer to our operators (2 * v with a numpy 2 would otherwise try to
+    # broadcast over the structure's buffer)
+    __array_ufunc__ = None
 
     def _init(self, args):
+        """The general constructor: no arguments (zeros), all components, or one structure
+        or sequence to copy."""
         n = len(args)
         if n == self._N:
             _pack(self._S, self, args)
@@ -265,80 +272,6 @@ class _FloatTuple:
         elif n:
             raise TypeError("%s takes 0, 1 or %d arguments (%d given)"
                             % (type(self).__name__, self._N, n))
-
-    def _make(self, vals):
-        cls = type(self)
-        r = cls.__new__(cls)
-        _pack(self._S, r, vals)
-        return r
-
-    def __add__(self, o):
-        if not isinstance(o, self._FAMILY):
-            return NotImplemented
-        S = self._S
-        return self._make(tuple(map(operator.add, S.unpack_from(self), S.unpack_from(o))))
-
-    __radd__ = __add__
-
-    def __sub__(self, o):
-        if not isinstance(o, self._FAMILY):
-            return NotImplemented
-        S = self._S
-        return self._make(tuple(map(operator.sub, S.unpack_from(self), S.unpack_from(o))))
-
-    def __rsub__(self, o):
-        if not isinstance(o, self._FAMILY):
-            return NotImplemented
-        S = self._S
-        return self._make(tuple(map(operator.sub, S.unpack_from(o), S.unpack_from(self))))
-
-    def __mul__(self, s):
-        if not _is_scalar(s):
-            return NotImplemented
-        s = _f32(s)
-        return self._make(tuple(v * s for v in self._S.unpack_from(self)))
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, s):
-        if not _is_scalar(s):
-            return NotImplemented
-        inv = _recip(s)
-        return self._make(tuple(v * inv for v in self._S.unpack_from(self)))
-
-    def __iadd__(self, o):
-        if not isinstance(o, self._FAMILY):
-            return NotImplemented
-        S = self._S
-        _pack(S, self, tuple(map(operator.add, S.unpack_from(self), S.unpack_from(o))))
-        return self
-
-    def __isub__(self, o):
-        if not isinstance(o, self._FAMILY):
-            return NotImplemented
-        S = self._S
-        _pack(S, self, tuple(map(operator.sub, S.unpack_from(self), S.unpack_from(o))))
-        return self
-
-    def __imul__(self, s):
-        if not _is_scalar(s):
-            return NotImplemented
-        s = _f32(s)
-        _pack(self._S, self, tuple(v * s for v in self._S.unpack_from(self)))
-        return self
-
-    def __itruediv__(self, s):
-        if not _is_scalar(s):
-            return NotImplemented
-        inv = _recip(s)
-        _pack(self._S, self, tuple(v * inv for v in self._S.unpack_from(self)))
-        return self
-
-    def __neg__(self):
-        return self._make(tuple(-v for v in self._S.unpack_from(self)))
-
-    def __pos__(self):
-        return self._make(self._S.unpack_from(self))
 
     def __eq__(self, o):
         if isinstance(o, self._FAMILY):
@@ -376,26 +309,150 @@ class _FloatTuple:
         return type(self), tuple(self)
 
 
-class D3DXVECTOR2(_FloatTuple, D3DXVECTOR2_BASE):
+# The arithmetic of d3dx9math.inl - component-wise + and -, * and / by a scalar (/ multiplies by
+# 1.0f/f like the SDK), unary - and +, the in-place forms - written out per component count so
+# each operator is a couple of struct calls and a few float operations (these run in sample
+# loops). The source is generated from one template rather than typed three times.
+_ARITH_TEMPLATE = """
+def __init__(self, *args):
+    if len(args) == {n}:
+        try:
+            S.pack_into(self, 0, *args)
+            return
+        except (OverflowError, struct.error):
+            pass  # _init stores overflow as inf and reports bad types
+    self._init(args)
+
+def _new(self, {A}):
+    cls = type(self)
+    r = cls.__new__(cls)
+    try:
+        S.pack_into(r, 0, {A})
+    except OverflowError:
+        _pack(S, r, ({A},))
+    return r
+
+def _set(self, {A}):
+    try:
+        S.pack_into(self, 0, {A})
+    except OverflowError:
+        _pack(S, self, ({A},))
+    return self
+
+def __add__(self, o):
+    if not isinstance(o, self._FAMILY):
+        return NotImplemented
+    {A} = S.unpack_from(self)
+    {B} = S.unpack_from(o)
+    return self._new({ADD})
+
+__radd__ = __add__
+
+def __sub__(self, o):
+    if not isinstance(o, self._FAMILY):
+        return NotImplemented
+    {A} = S.unpack_from(self)
+    {B} = S.unpack_from(o)
+    return self._new({SUB})
+
+def __rsub__(self, o):
+    if not isinstance(o, self._FAMILY):
+        return NotImplemented
+    {A} = S.unpack_from(o)
+    {B} = S.unpack_from(self)
+    return self._new({SUB})
+
+def __mul__(self, s):
+    if not (type(s) is float or _is_scalar(s)):
+        return NotImplemented
+    s = _f32(s)
+    {A} = S.unpack_from(self)
+    return self._new({MUL})
+
+__rmul__ = __mul__
+
+def __truediv__(self, s):
+    if not (type(s) is float or _is_scalar(s)):
+        return NotImplemented
+    s = _recip(s)
+    {A} = S.unpack_from(self)
+    return self._new({MUL})
+
+def __iadd__(self, o):
+    if not isinstance(o, self._FAMILY):
+        return NotImplemented
+    {A} = S.unpack_from(self)
+    {B} = S.unpack_from(o)
+    return self._set({ADD})
+
+def __isub__(self, o):
+    if not isinstance(o, self._FAMILY):
+        return NotImplemented
+    {A} = S.unpack_from(self)
+    {B} = S.unpack_from(o)
+    return self._set({SUB})
+
+def __imul__(self, s):
+    if not (type(s) is float or _is_scalar(s)):
+        return NotImplemented
+    s = _f32(s)
+    {A} = S.unpack_from(self)
+    return self._set({MUL})
+
+def __itruediv__(self, s):
+    if not (type(s) is float or _is_scalar(s)):
+        return NotImplemented
+    s = _recip(s)
+    {A} = S.unpack_from(self)
+    return self._set({MUL})
+
+def __neg__(self):
+    {A} = S.unpack_from(self)
+    return self._new({NEG})
+
+def __pos__(self):
+    return self._new(*S.unpack_from(self))
+"""
+
+
+def _arithmetic(n):
+    """A _FloatTuple subclass with the arithmetic for n float components."""
+    a = ["a%d" % i for i in range(n)]
+    b = ["b%d" % i for i in range(n)]
+    src = _ARITH_TEMPLATE.format(
+        n=n, A=", ".join(a), B=", ".join(b),
+        ADD=", ".join("%s + %s" % t for t in zip(a, b)),
+        SUB=", ".join("%s - %s" % t for t in zip(a, b)),
+        MUL=", ".join("%s * s" % x for x in a),
+        NEG=", ".join("-%s" % x for x in a))
+    ns = {"S": struct.Struct("%df" % n), "struct": struct, "_pack": _pack, "_f32": _f32,
+          "_recip": _recip, "_is_scalar": _is_scalar}
+    exec(compile(src, "<d3dx arithmetic %d>" % n, "exec"), ns)
+    body = {k: ns[k] for k in ("__init__", "_new", "_set", "__add__", "__radd__", "__sub__",
+                               "__rsub__", "__mul__", "__rmul__", "__truediv__", "__iadd__",
+                               "__isub__", "__imul__", "__itruediv__", "__neg__", "__pos__")}
+    return type("_Arithmetic%d" % n, (_FloatTuple,), body)
+
+
+_Arithmetic2 = _arithmetic(2)
+_Arithmetic3 = _arithmetic(3)
+_Arithmetic4 = _arithmetic(4)
+
+
+class D3DXVECTOR2(_Arithmetic2, D3DXVECTOR2_BASE):
     """D3DXVECTOR2(), D3DXVECTOR2(x, y), D3DXVECTOR2(v or sequence)."""
     _S, _N, _NAMES, _FAMILY = _F2, 2, ("x", "y"), D3DXVECTOR2_BASE
     # all fields are floats: skip types.Structure's (slow) conversion hook
     __setattr__ = ctypes.Structure.__setattr__
 
-    def __init__(self, *args):
-        self._init(args)
 
-
-class D3DXVECTOR3(_FloatTuple, D3DVECTOR):
+class D3DXVECTOR3(_Arithmetic3, D3DVECTOR):
     """D3DXVECTOR3(), D3DXVECTOR3(x, y, z), D3DXVECTOR3(D3DVECTOR or sequence)."""
     _S, _N, _NAMES, _FAMILY = _F3, 3, ("x", "y", "z"), D3DVECTOR
     __setattr__ = ctypes.Structure.__setattr__
 
-    def __init__(self, *args):
-        self._init(args)
 
-
-class D3DXVECTOR4(_FloatTuple, D3DXVECTOR4_BASE):
+class D3DXVECTOR4(_Arithmetic4, D3DXVECTOR4_BASE):
     """D3DXVECTOR4(), D3DXVECTOR4(x, y, z, w), D3DXVECTOR4(v or sequence),
     D3DXVECTOR4(D3DVECTOR xyz, w)."""
     _S, _N, _NAMES, _FAMILY = _F4, 4, ("x", "y", "z", "w"), D3DXVECTOR4_BASE
@@ -406,41 +463,35 @@ class D3DXVECTOR4(_FloatTuple, D3DXVECTOR4_BASE):
             x, y, z = _xyz(args[0])
             _pack(_F4, self, (x, y, z, args[1]))
         else:
-            self._init(args)
+            _Arithmetic4.__init__(self, *args)
 
 
-class D3DXQUATERNION(_FloatTuple, D3DXQUATERNION_BASE):
+class D3DXQUATERNION(_Arithmetic4, D3DXQUATERNION_BASE):
     """D3DXQUATERNION(), D3DXQUATERNION(x, y, z, w), D3DXQUATERNION(q or sequence).
     ``q1 * q2`` is D3DXQuaternionMultiply(q1, q2): rotation q1 followed by q2."""
     _S, _N, _NAMES, _FAMILY = _F4, 4, ("x", "y", "z", "w"), D3DXQUATERNION_BASE
     __setattr__ = ctypes.Structure.__setattr__
 
-    def __init__(self, *args):
-        self._init(args)
-
     def __mul__(self, o):
         if isinstance(o, D3DXQUATERNION_BASE):
             return D3DXQuaternionMultiply(type(self).__new__(type(self)), self, o)
-        return _FloatTuple.__mul__(self, o)
+        return _Arithmetic4.__mul__(self, o)
 
     def __rmul__(self, o):
         if isinstance(o, D3DXQUATERNION_BASE):  # a plain D3DXQUATERNION_BASE on the left
             return D3DXQuaternionMultiply(None, o, self)
-        return _FloatTuple.__mul__(self, o)
+        return _Arithmetic4.__mul__(self, o)
 
     def __imul__(self, o):
         if isinstance(o, D3DXQUATERNION_BASE):
             return D3DXQuaternionMultiply(self, self, o)
-        return _FloatTuple.__imul__(self, o)
+        return _Arithmetic4.__imul__(self, o)
 
 
-class D3DXPLANE(_FloatTuple, D3DXPLANE_BASE):
+class D3DXPLANE(_Arithmetic4, D3DXPLANE_BASE):
     """D3DXPLANE(), D3DXPLANE(a, b, c, d), D3DXPLANE(p or sequence): a·x + b·y + c·z + d = 0."""
     _S, _N, _NAMES, _FAMILY = _F4, 4, ("a", "b", "c", "d"), D3DXPLANE_BASE
     __setattr__ = ctypes.Structure.__setattr__
-
-    def __init__(self, *args):
-        self._init(args)
 
     # D3DXPLANE has unary +/-, * and / by a scalar and ==, but no plane + plane
     def _no_sum(self, o):
@@ -465,7 +516,7 @@ def _unorm8x4(r, g, b, a):
     return (int(a) << 24) | (int(r) << 16) | (int(g) << 8) | int(b)
 
 
-class D3DXCOLOR(_FloatTuple, D3DCOLORVALUE):
+class D3DXCOLOR(_Arithmetic4, D3DCOLORVALUE):
     """D3DXCOLOR(), D3DXCOLOR(dword ARGB), D3DXCOLOR(r, g, b, a), D3DXCOLOR(D3DCOLORVALUE),
     D3DXCOLOR(sequence of 4 floats).
 
@@ -484,7 +535,7 @@ class D3DXCOLOR(_FloatTuple, D3DCOLORVALUE):
         elif len(args) == 1 and isinstance(args[0], float):
             raise TypeError("D3DXCOLOR(float) is ambiguous: give a DWORD or four floats")
         else:
-            self._init(args)
+            _Arithmetic4.__init__(self, *args)
 
     def __index__(self):
         return _unorm8x4(*_F4.unpack_from(self))
@@ -496,15 +547,15 @@ def _matrix_field(i):
     """_11.._44 read straight from the buffer (faster than m[i][j], which builds rows)."""
     off = 4 * i
 
-    def get(self):
+    def fget(self):
         return _F1.unpack_from(self, off)[0]
 
-    def set(self, v):
+    def fset(self, v):
         try:
             _F1.pack_into(self, off, v)
         except OverflowError:
             self.m[i // 4][i % 4] = v
-    return property(get, set)
+    return property(fget, fset)
 
 
 class D3DXMATRIX(D3DMATRIX):
@@ -515,6 +566,7 @@ class D3DXMATRIX(D3DMATRIX):
     operator()(row, col); ``M.numpy()`` is a writable zero-copy (4, 4) float32 view."""
     __setattr__ = ctypes.Structure.__setattr__
     __hash__ = None
+    __array_ufunc__ = None  # numpy scalars defer to our operators
 
     def __init__(self, *args):
         n = len(args)
@@ -643,6 +695,12 @@ D3DX_PI = _f32(3.141592654)
 D3DX_1BYPI = _f32(0.318309886)
 _DEG2RAD = _f32(D3DX_PI / _f32(180.0))   # the macro's D3DX_PI / 180.0f, a float constant
 _RAD2DEG = _f32(_f32(180.0) / D3DX_PI)
+
+
+# The lecture (seed/lecture-color-lighting.txt) spells D3DCOLOR_XRGB this way in
+# "const D3DXCOLOR WHITE(D3DXCOLOR_XRGB(255, 255, 255));" - not an SDK name, kept so that
+# line ports verbatim.
+D3DXCOLOR_XRGB = D3DCOLOR_XRGB
 
 
 def D3DXToRadian(degree):
@@ -1591,7 +1649,7 @@ def D3DXColorAdjustSaturation(pOut, pC, s):
 
 __all__ = [
     "D3DXVECTOR2", "D3DXVECTOR3", "D3DXVECTOR4", "D3DXQUATERNION", "D3DXPLANE", "D3DXCOLOR",
-    "D3DXMATRIX", "D3DX_PI", "D3DX_1BYPI", "D3DXToRadian", "D3DXToDegree",
+    "D3DXMATRIX", "D3DX_PI", "D3DX_1BYPI", "D3DXToRadian", "D3DXToDegree", "D3DXCOLOR_XRGB",
     "D3DXVec2Add", "D3DXVec2Subtract", "D3DXVec2Scale", "D3DXVec2Dot", "D3DXVec2CCW",
     "D3DXVec2LengthSq", "D3DXVec2Length", "D3DXVec2Normalize", "D3DXVec2Lerp",
     "D3DXVec2Minimize", "D3DXVec2Maximize", "D3DXVec2Transform", "D3DXVec2TransformCoord",

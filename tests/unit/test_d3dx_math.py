@@ -224,6 +224,22 @@ def test_vector_division_by_zero_is_ieee_not_an_exception():
     assert w.x == math.inf
 
 
+def test_numpy_scalars_and_copies():
+    v = D3DXVECTOR3(1, 2, 3)
+    assert tuple(np.float64(2) * v) == (2, 4, 6) and tuple(v * np.float32(2)) == (2, 4, 6)
+    assert tuple(np.int32(3) * D3DXCOLOR(0.5, 0, 0, 0)) == (1.5, 0, 0, 0)
+    M = D3DXMatrixRotationZ(None, 0.3)
+    close(mat(np.float64(2) * M), 2 * mat(M))
+    # sequence items become Python floats, results are D3DX types
+    assert type(D3DXVec3Cross(None, np.array([1, 0, 0], np.float32), (0, 1, 0))) is D3DXVECTOR3
+    import copy
+    import pickle
+    for o in (v, M, D3DXCOLOR(0xFF102030), D3DXVECTOR2(1, 2), D3DXVECTOR4(1, 2, 3, 4),
+              D3DXPLANE(1, 2, 3, 4), D3DXQUATERNION(0, 0, 0, 1)):
+        for c in (pickle.loads(pickle.dumps(o)), copy.copy(o), copy.deepcopy(o)):
+            assert type(c) is type(o) and c == o and c is not o
+
+
 def test_vector2_vector4_operators():
     a, b = D3DXVECTOR2(1, 2), D3DXVECTOR2(3, 5)
     assert tuple(a + b) == (4.0, 7.0) and tuple(b - a) == (2.0, 3.0)
@@ -847,6 +863,8 @@ def test_quaternion_basics():
     assert tuple(D3DXQuaternionNormalize(None, D3DXQUATERNION())) == (0,) * 4
     close(vec(D3DXQuaternionMultiply(None, p, D3DXQuaternionInverse(None, p))), [0, 0, 0, 1])
     assert tuple(2 * p) == (2, 4, 6, 8) and tuple(p - p) == (0,) * 4
+    i = D3DXQUATERNION(1, 0, 0, 0)
+    assert tuple(i * i) == (0, 0, 0, -1)  # i² = -1
 
 
 def test_quaternion_slerp():
@@ -1009,6 +1027,9 @@ def test_d3dxcolor_goes_into_a_d3dcolor_field():
     WHITE = D3DXCOLOR(D3DCOLOR_XRGB(255, 255, 255))
     RED = D3DXCOLOR(D3DCOLOR_XRGB(255, 0, 0))
     assert tuple(WHITE) == (1, 1, 1, 1)
+    # the lecture's own spelling
+    MAGENTA = D3DXCOLOR(D3DXCOLOR_XRGB(255, 0, 255))
+    assert tuple(MAGENTA) == (1, 0, 1, 1) and int(MAGENTA) == 0xFFFF00FF
     v = VertexCol(-1.0, -1.0, -1.0, WHITE)
     assert v._color == 0xFFFFFFFF
     v._color = RED
