@@ -58,10 +58,6 @@ def rand_vec3():
     return D3DXVECTOR3(*a.tolist()), a.astype(np.float64)
 
 
-def np_identity():
-    return np.eye(4)
-
-
 def np_rot_x(a):
     c, s = math.cos(a), math.sin(a)
     m = np.eye(4)
@@ -957,7 +953,8 @@ NONE_OUT_CASES = [
 ]
 
 
-@pytest.mark.parametrize("fn, args, cls", NONE_OUT_CASES, ids=[c[0].__name__ for c in NONE_OUT_CASES])
+@pytest.mark.parametrize("fn, args, cls", NONE_OUT_CASES,
+                         ids=[c[0].__name__ for c in NONE_OUT_CASES])
 def test_none_out_allocates_and_out_is_filled_and_returned(fn, args, cls):
     r = fn(None, *args)
     assert type(r) is cls
