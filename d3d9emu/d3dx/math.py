@@ -87,6 +87,12 @@ def _pack(S, obj, vals):
         raise TypeError("components must be numbers (%s)" % e) from None
 
 
+def _null(p):
+    """A NULL pointer argument: None (the module's NULL) or a literal 0, as C code writes
+    ``D3DXMatrixInverse(&out, 0, &W)``."""
+    return p is None or (type(p) is int and p == 0)
+
+
 def _is_scalar(s):
     return isinstance(s, (float, int)) or isinstance(s, numbers.Real)
 
@@ -900,20 +906,20 @@ def D3DXVec3TransformNormal(pOut, pV, pM):
 
 
 def _wvp(pProjection, pView, pWorld):
-    """World × View × Projection with None standing for the identity."""
+    """World × View × Projection with NULL standing for the identity."""
     m = _IDENTITY
     for M in (pWorld, pView, pProjection):
-        if M is not None:
+        if not _null(M):
             m = _mul16(m, _m16(M))
     return m
 
 
 def D3DXVec3Project(pOut, pV, pViewport, pProjection, pView, pWorld):
-    """Spec §1.1: object space to screen space through W×V×P and the viewport (None matrices
-    are the identity; with no viewport the result is the normalized device coordinate)."""
+    """Spec §1.1: object space to screen space through W×V×P and the viewport (NULL matrices
+    are the identity; with a NULL viewport the result is the normalized device coordinate)."""
     x, y, z = _xyz(pV)
     x, y, z = _coord(x, y, z, _wvp(pProjection, pView, pWorld))
-    if pViewport is not None:
+    if not _null(pViewport):
         vp = pViewport
         x = vp.X + (1.0 + x) * vp.Width / 2.0
         y = vp.Y + (1.0 - y) * vp.Height / 2.0
@@ -927,7 +933,7 @@ def D3DXVec3Unproject(pOut, pV, pViewport, pProjection, pView, pWorld):
     if inv is None:
         return None
     x, y, z = _xyz(pV)
-    if pViewport is not None:
+    if not _null(pViewport):
         vp = pViewport
         x = _div(2.0 * (x - vp.X), vp.Width) - 1.0
         y = 1.0 - _div(2.0 * (y - vp.Y), vp.Height)
@@ -1189,14 +1195,14 @@ def D3DXMatrixDeterminant(pM):
 
 
 def D3DXMatrixInverse(pOut, pDeterminant, pM):
-    """Spec §1.2: the full 4×4 inverse. pDeterminant is None or something the determinant is
-    written into: a ctypes c_float (``.value``) or a one-element list/array (``[0]``).
+    """Spec §1.2: the full 4×4 inverse. pDeterminant is NULL (None or 0) or something the
+    determinant is written into: a ctypes c_float (``.value``) or a one-element list/array.
     A singular matrix (float32 determinant exactly 0) returns None and writes nothing."""
     r = _inverse16(_m16(pM))
     if r is None:
         return None
     inv, det = r
-    if pDeterminant is not None:
+    if not _null(pDeterminant):
         if isinstance(pDeterminant, ctypes._SimpleCData):
             pDeterminant.value = det
         else:
@@ -1381,7 +1387,9 @@ def _plane_normalized(pPlane):
 def D3DXMatrixShadow(pOut, pLight, pPlane):
     """Flatten geometry onto the plane as seen from the light (w = 0: a direction, w = 1: a
     point): p' = (P·L) p - (P·p) L, i.e. M = (P·L)·I - Pᵀ L with P the normalized plane.
-    (The docs print the negated matrix with d = -dot(P, L); it is the same homogeneous map.)"""
+    The docs print this matrix negated (d = -dot(P, L)), the same map up to the sign of w; this
+    sign keeps w > 0 - so the shadow survives clipping - for the textbook's setup, a ground
+    plane (0, -1, 0, 0) with a light (0.707, -0.707, 0.707, 0), i.e. whenever P·L > 0."""
     a, b, c, d = _plane_normalized(pPlane)
     lx, ly, lz, lw = _xyzw(pLight)
     dot = a * lx + b * ly + c * lz + d * lw

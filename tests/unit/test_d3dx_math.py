@@ -523,9 +523,11 @@ def test_project_matches_spec_formula_and_unproject_inverts_it():
     close(vec(s), want, rtol=1e-5)
     back = D3DXVec3Unproject(None, s, vp, P, V, W)
     close(vec(back), vec(v), rtol=1e-4, atol=1e-4)
-    # None matrices are the identity
+    # NULL (None or 0) matrices are the identity
     close(vec(D3DXVec3Project(None, D3DXVECTOR3(0.5, 0.5, 0.25), vp, None, None, None)),
           [10 + 1.5 * 320, 20 + 0.5 * 240, 0.25])
+    close(vec(D3DXVec3Project(None, v, vp, P, V, 0)),
+          vec(D3DXVec3Project(None, v, vp, P, V, D3DXMatrixIdentity(None))))
 
 
 def test_unproject_singular_returns_none():
@@ -634,6 +636,12 @@ def test_inverse_out_aliases_input_and_determinant_outputs():
     assert arr[0] == 64.0
     R = D3DXMatrixInverse(None, None, D3DXMatrixRotationZ(None, 0.7))
     close(mat(R), mat(D3DXMatrixRotationZ(None, 0.7)).T)
+    # the textbook's world-inverse-transpose, NULL determinant written as 0
+    W = D3DXMatrixRotationY(None, 0.4) * D3DXMatrixTranslation(None, 1, 2, 3)
+    out = D3DXMATRIX()
+    D3DXMatrixInverse(out, 0, W)
+    D3DXMatrixTranspose(out, out)
+    close(mat(out), np.linalg.inv(mat(W)).T, atol=1e-6)
 
 
 def test_inverse_of_singular_matrix_returns_none_and_writes_nothing():
@@ -801,6 +809,17 @@ def test_shadow_flattens_onto_the_plane():
                 close(np.cross(d1, d2), [0, 0, 0], atol=1e-4)
             else:  # moved along the light direction
                 close(np.cross(q - p[:3], L[:3]), [0, 0, 0], atol=1e-4)
+
+
+def test_shadow_textbook_setup_keeps_w_positive():
+    # Luna's shadow sample: D3DXPLANE groundPlane(0, -1, 0, 0); light direction
+    # (0.707, -0.707, 0.707, 0). Its shadow is drawn, so w must stay > 0 to pass clipping.
+    S = D3DXMatrixShadow(None, D3DXVECTOR4(0.707, -0.707, 0.707, 0), D3DXPLANE(0, -1, 0, 0))
+    for p in ([1, 2, 3, 1], [-2, 0.5, 1, 1], [0, 4, 0, 1]):
+        q = np.array(p, float) @ mat(S)
+        assert q[3] > 0
+        assert q[1] / q[3] == pytest.approx(0.0, abs=1e-6)
+        close(q[[0, 2]] / q[3], [p[0] + p[1], p[2] + p[1]], rtol=1e-5)  # slid along the light
 
 
 def test_reflect_mirrors_points():
