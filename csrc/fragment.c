@@ -44,8 +44,7 @@ static ALWAYS_INLINE int compare_f(int func, float a, float b)
 /* Unorm depth d = round(z (2^n - 1)) of the clamped z (spec digest §5.3). */
 static ALWAYS_INLINE uint32_t quantize_depth(double z, double scale)
 {
-    z = fmin(fmax(z, 0.0), 1.0);
-    return (uint32_t)(z * scale + 0.5);
+    return (uint32_t)(sat_d(z) * scale + 0.5);
 }
 
 static ALWAYS_INLINE uint32_t to_unorm8(float c)
@@ -181,7 +180,7 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
             } else {
                 const float *dp = (const float *)drow + xc;
                 for (int i = 0; i < n; i++) {
-                    double z = fmin(fmax(zrow + dzdx * (double)(off + i), 0.0), 1.0);
+                    double z = sat_d(zrow + dzdx * (double)(off + i));
                     zf[i] = (float)z;
                     m[i] = (uint8_t)compare_f(zfunc, zf[i], dp[i]);
                     any |= m[i];
@@ -327,7 +326,7 @@ void fragment_single(struct context *ctx, int x, int y, double z, float rhw, con
     if (fs->ztest) {
         int pass;
         if (fs->dclass == DEPTH_32F) {
-            zf = (float)fmin(fmax(z, 0.0), 1.0);
+            zf = (float)sat_d(z);
             pass = compare_f(fs->zfunc, zf, ((float *)drow)[x]);
         } else {
             zq = quantize_depth(z, fs->zscale);

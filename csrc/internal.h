@@ -203,10 +203,18 @@ static inline uint32_t clip_code(const struct derived *d, const double c[4])
     return code;
 }
 
-/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. */
+/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. Written as comparisons
+ * (not fminf/fmaxf, which become library calls without -ffinite-math-only) so it vectorises. */
 static inline float sat(float x)
 {
-    return fminf(fmaxf(x, 0.0f), 1.0f);
+    x = x > 0.0f ? x : 0.0f;
+    return x < 1.0f ? x : 1.0f;
+}
+
+static inline double sat_d(double x)
+{
+    x = x > 0.0 ? x : 0.0;
+    return x < 1.0 ? x : 1.0;
 }
 
 static inline float state_float(const struct d3d9emu_state *s, int rs)
