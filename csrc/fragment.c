@@ -126,7 +126,8 @@ static ALWAYS_INLINE int alpha_passes(const struct frag_state *fs, float a)
 static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, int y, int xl, int xr,
                                     const int ztest, const int zwrite, const int zfunc,
                                     const int dclass, const int flat, const int spec,
-                                    const int alphatest, const int blend, const int plain_write)
+                                    const int alphatest, const int blend, const int plain_write,
+                                    const int phong)
 {
     const struct frag_state *fs = &ctx->d.fs;
     const struct d3d9emu_target *tg = &ctx->state.target;
@@ -139,8 +140,8 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
     const double rx = (double)xl - t->ox, ry = (double)y - t->oy;
     const float iwrow = (float)((double)t->iw0 + (double)t->diwdx * rx + (double)t->diwdy * ry);
     const float diw = t->diwdx;
-    const int nc = spec ? 8 : 4;
-    float vrow[8], dv[8];
+    const int nc = phong ? ctx->d.nv : (spec ? 8 : 4);
+    float vrow[MAXV], dv[MAXV];
     for (int j = 0; j < nc; j++) {
         vrow[j] = (float)((double)t->a0[j] + (double)t->dadx[j] * rx + (double)t->dady[j] * ry);
         dv[j] = t->dadx[j];
@@ -194,7 +195,16 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
         /* colour from the varyings */
         float c[4][BATCH];
         float sp[3][BATCH];
-        if (flat) {
+        if (phong) {
+            for (int i = 0; i < n; i++) {
+                if (!m[i]) continue;
+                float w = persp ? 1.0f / (iwrow + diw * (float)(off + i)) : 1.0f;
+                float p[MAXV], o[4];
+                for (int j = 0; j < nc; j++) p[j] = (vrow[j] + dv[j] * (float)(off + i)) * w;
+                phong_pixel(&ctx->d, p, o);
+                c[0][i] = o[0]; c[1][i] = o[1]; c[2][i] = o[2]; c[3][i] = o[3];
+            }
+        } else if (flat) {
             for (int j = 0; j < 4; j++)
                 for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
             if (spec)
@@ -272,8 +282,9 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
 {
     const struct frag_state *fs = &ctx->d.fs;
     ctx->stats.generic_spans++;
+    const int phong = ctx->d.phong;
     span_impl(ctx, t, y, xl, xr, fs->ztest, fs->zwrite, fs->zfunc, fs->dclass, fs->flat,
-              fs->specular, fs->alphatest, fs->blend, 0);
+              fs->specular && !phong, fs->alphatest, fs->blend, 0, phong);
 }
 
 /* Fast paths: the textbook states (depth LESSEQUAL or LESS on D24, write on, no alpha test,
@@ -282,7 +293,7 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
     static void name(struct context *ctx, const struct tri *t, int y, int xl, int xr)   \
     {                                                                                  \
         ctx->stats.fast_spans++;                                                       \
-        span_impl(ctx, t, y, xl, xr, 1, 1, zfunc, DEPTH_24, flat, spec, 0, 0, 1);      \
+        span_impl(ctx, t, y, xl, xr, 1, 1, zfunc, DEPTH_24, flat, spec, 0, 0, 1, 0);   \
     }
 FAST_SPAN(span_le_gouraud, D3DCMP_LESSEQUAL, 0, 0)
 FAST_SPAN(span_le_gouraud_spec, D3DCMP_LESSEQUAL, 0, 1)
@@ -293,13 +304,13 @@ FAST_SPAN(span_less_gouraud_spec, D3DCMP_LESS, 0, 1)
 static void span_nodepth_gouraud(struct context *ctx, const struct tri *t, int y, int xl, int xr)
 {
     ctx->stats.fast_spans++;
-    span_impl(ctx, t, y, xl, xr, 0, 0, D3DCMP_ALWAYS, DEPTH_NONE, 0, 0, 0, 0, 1);
+    span_impl(ctx, t, y, xl, xr, 0, 0, D3DCMP_ALWAYS, DEPTH_NONE, 0, 0, 0, 0, 1, 0);
 }
 
 span_fn choose_span(struct context *ctx)
 {
     const struct frag_state *fs = &ctx->d.fs;
-    if (ctx->state.options & D3D9EMU_OPT_FORCE_GENERIC) return span_generic;
+    if (ctx->state.options & D3D9EMU_OPT_FORCE_GENERIC || ctx->d.phong) return span_generic;
     if (fs->alphatest || fs->blend || fs->writemask != 0xf) return span_generic;
     if (!fs->ztest) return (!fs->flat && !fs->specular) ? span_nodepth_gouraud : span_generic;
     if (!fs->zwrite || fs->dclass != DEPTH_24) return span_generic;
@@ -338,7 +349,9 @@ void fragment_single(struct context *ctx, int x, int y, double z, float rhw, con
         if (!pass) return;
     }
     float c[4] = {var[0], var[1], var[2], var[3]};
-    if (fs->specular)
+    if (ctx->d.phong)
+        phong_pixel(&ctx->d, var, c);
+    else if (fs->specular)
         for (int j = 0; j < 3; j++) c[j] += var[4 + j];
     if (fs->alphatest && !alpha_passes(fs, c[3])) return;
     if (fs->zwrite) {

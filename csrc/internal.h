@@ -74,6 +74,37 @@ struct frag_state {
     int specular;               /* add the specular varying */
 };
 
+/* A light prepared for one draw, in camera space. */
+struct prepared_light {
+    int type;
+    float diffuse[4], specular[4], ambient[4];
+    float pos[3];      /* point, spot */
+    float dir[3];      /* unit; directional: toward the light; spot: the spot axis */
+    float range, falloff, att0, att1, att2;
+    float cos_theta, cos_phi;   /* of the half angles */
+};
+
+enum { MAT_DIFFUSE, MAT_AMBIENT, MAT_SPECULAR, MAT_EMISSIVE };
+
+/* Everything the lighting equation reads, prepared once per draw (light.c). */
+struct lighting {
+    int nl;
+    struct prepared_light lights[D3D9EMU_MAX_LIGHTS];
+    int has_normal, normalize, specular, local_viewer;
+    float power;
+    float ga[4];                 /* D3DRS_AMBIENT */
+    float material[4][4];        /* MAT_* colours of the D3DMATERIAL9 */
+    int source[4];               /* per MAT_*: 0 the material, 1 vertex colour 0, 2 colour 1 */
+    int uses_color[2];
+};
+
+/* Varyings of D3DSHADE_PHONG: camera-space position, normal and its length, then the vertex
+ * colours the material sources read (at derived.phong_c0 / phong_c1, or -1). */
+#define PHONG_V 0
+#define PHONG_N 3
+#define PHONG_NLEN 6
+#define PHONG_COLORS 7
+
 /* Derived per draw. */
 struct derived {
     double wvp[4][4];
@@ -85,6 +116,9 @@ struct derived {
     int rx0, ry0, rx1, ry1;      /* raster rectangle, half-open */
     int nv;                      /* varyings per vertex */
     int lit;
+    int phong;                   /* per-pixel lighting (D3DSHADE_PHONG with lighting on) */
+    int phong_c0, phong_c1;
+    struct lighting lighting;
     int cull;                    /* D3DCULL_* */
     int fill;                    /* D3DFILL_* */
     int last_pixel;
@@ -141,8 +175,13 @@ void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl);
 void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n);
 
 /* light.c */
+void lighting_prepare(struct context *ctx, const struct d3d9emu_vdecl *decl);
+void light_point(const struct lighting *L, const float V[3], const float N[3], const float *c0,
+                 const float *c1, float out_d[4], float out_s[4]);
 void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n,
                     float *vary, int nv);
+void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n, float *vary, int nv);
+void phong_pixel(const struct derived *d, const float *p, float out[4]);
 
 /* clip.c */
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);

@@ -155,6 +155,18 @@ void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl)
     derive_fragment_state(ctx);
     d->lit = s->rs[D3DRS_LIGHTING] != 0 && !decl->pretransformed;
     d->nv = d->fs.specular ? 8 : 4;
+    /* D3DSHADE_PHONG lights per pixel (a d3d9emu extension; D3D9 drivers treat it as
+     * Gouraud, spec §2.3, which is what it does here when lighting is off). */
+    d->phong = d->lit && s->rs[D3DRS_SHADEMODE] == D3DSHADE_PHONG;
+    d->phong_c0 = d->phong_c1 = -1;
+    if (d->lit) lighting_prepare(ctx, decl);
+    if (d->phong) {
+        int nv = PHONG_COLORS;
+        if (d->lighting.uses_color[0]) { d->phong_c0 = nv; nv += 4; }
+        if (d->lighting.uses_color[1]) { d->phong_c1 = nv; nv += 4; }
+        d->nv = nv;
+        d->fs.flat = 0;
+    }
     d->cull = (int)s->rs[D3DRS_CULLMODE];
     d->fill = (int)s->rs[D3DRS_FILLMODE];
     d->last_pixel = s->rs[D3DRS_LASTPIXEL] != 0;
@@ -210,6 +222,10 @@ void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uin
         for (uint32_t i = 0; i < n; i++) pv[i].psize = d->point_size;
     }
 
+    if (d->phong) {
+        phong_vertices(ctx, decl, n, vary, nv);
+        return;
+    }
     if (d->lit) {
         light_vertices(ctx, decl, n, vary, nv);
         return;
