@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Build the C rasterizer with AddressSanitizer and UBSan in a scratch copy of the tree and run
+# the test suite against it. Usage: tools/sanitize.sh [pytest args...]
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+git -C "$top" ls-files -z | (cd "$top" && xargs -0 cp --parents -t "$work")
+cd "$work"
+export D3D9EMU_CFLAGS="-O1 -g -std=c11 -ffp-contract=off -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+export D3D9EMU_LDFLAGS="-fsanitize=address,undefined"
+python setup.py -q build_ext --inplace 2>&1 | grep -v -i "warn" || true
+nm -D d3d9emu/_native*.so | grep -q __asan_report || { echo "the build is not instrumented" >&2; exit 1; }
+asan=$(gcc -print-file-name=libasan.so)
+ubsan=$(gcc -print-file-name=libubsan.so)
+# Python itself is not instrumented: preload the runtimes; leaks of the interpreter are not ours.
+LD_PRELOAD="$asan:$ubsan" ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    python -m pytest -q -p no:cacheprovider "$@"
