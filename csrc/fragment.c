@@ -2,12 +2,14 @@
  *
  * Consumes: one row span [xl, xr] of a set-up triangle (setup.c), or single fragments from
  * lines.c. Produces: pixels in the colour and depth targets.
- * A span is processed in batches of BATCH fragments, one stage at a time over the batch, so
- * the loops vectorise: depth (early, before any colour work), colour from the varyings,
- * alpha test, depth write, blend and colour write. span_impl is written once; the generic span
- * calls it with the draw's state read at run time, each fast path with some of that state as
- * compile-time constants. The arithmetic is the same, so forcing the generic path
- * (D3D9EMU_OPT_FORCE_GENERIC) gives bit-identical frames.
+ * Two shapes of loop share one set of per-pixel formulas (row_setup, depth_at, to_byte,
+ * output_pixel): the generic span works in batches of BATCH fragments, one stage at a time
+ * (depth first, then colour only where the depth test passed, alpha test, depth write,
+ * blend, write), and handles every state; the fast spans fuse the stages into one loop per
+ * pixel for the common states (D24 depth test and write, no alpha test or blend, all
+ * channels), with the state as compile-time constants so the loop vectorises. Each pixel's
+ * arithmetic is the same in both, so forcing the generic path (D3D9EMU_OPT_FORCE_GENERIC)
+ * gives bit-identical frames.
  */
 #include "internal.h"
 
@@ -47,9 +49,63 @@ static ALWAYS_INLINE uint32_t quantize_depth(double z, double scale)
     return (uint32_t)(sat_d(z) * scale + 0.5);
 }
 
-static ALWAYS_INLINE uint32_t to_unorm8(float c)
+/* Float colour channel to 8 bits: round to nearest of the clamped value (spec §2.9, §10 row
+ * 10), written so it vectorises (clamp by comparisons, NaN -> 0, then truncate). */
+static ALWAYS_INLINE uint32_t to_byte(float c)
 {
-    return (uint32_t)(sat(c) * 255.0f + 0.5f);
+    float x = c * 255.0f + 0.5f;
+    x = x > 0.0f ? x : 0.0f;
+    x = x < 255.5f ? x : 255.5f;
+    return (uint32_t)(int32_t)x;
+}
+
+#define Z_FRAC 24     /* fraction bits of the fixed-point depth walked along a row */
+
+/* Per-row interpolation state of a span starting at column xl. */
+struct row {
+    double zrow, dzdx;           /* depth at xl and per pixel, in [0, 1] units */
+    int zint;                    /* 1: walk depth in fixed point (Zr + dZ i) >> Z_FRAC */
+    int64_t Zr, dZ, zmax;
+    float iw, diw;               /* 1/w */
+    float v[MAXV], dv[MAXV];     /* varyings (times 1/w when the triangle is perspective) */
+};
+
+static ALWAYS_INLINE void row_setup(const struct context *ctx, const struct tri *t, int y, int xl,
+                                    int nvary, struct row *r)
+{
+    const struct frag_state *fs = &ctx->d.fs;
+    const double rx = (double)xl - t->ox, ry = (double)y - t->oy;
+    r->dzdx = t->dzdx;
+    r->zrow = t->z0 + t->dzdx * rx + t->dzdy * ry;
+    /* Unorm depth walks in exact 64-bit fixed point when the numbers fit (they always do but
+     * for degenerate slivers), so a long row accumulates no rounding error. */
+    const double unit = fs->zscale * (double)(1ll << Z_FRAC);
+    const double zr = r->zrow * unit, dz = r->dzdx * unit;
+    r->zint = fs->dclass != DEPTH_32F && fabs(zr) < 0x1p60 && fabs(dz) < 0x1p40;
+    r->Zr = r->dZ = r->zmax = 0;
+    if (r->zint) {
+        r->Zr = (int64_t)llrint(zr) + (1ll << (Z_FRAC - 1));
+        r->dZ = (int64_t)llrint(dz);
+        r->zmax = (int64_t)fs->zscale;
+    }
+    r->iw = (float)((double)t->iw0 + (double)t->diwdx * rx + (double)t->diwdy * ry);
+    r->diw = t->diwdx;
+    for (int j = 0; j < nvary; j++) {
+        r->v[j] = (float)((double)t->a0[j] + (double)t->dadx[j] * rx + (double)t->dady[j] * ry);
+        r->dv[j] = t->dadx[j];
+    }
+}
+
+/* The quantised depth of pixel i of the row (unorm formats). */
+static ALWAYS_INLINE uint32_t depth_at(const struct row *r, int i, double scale)
+{
+    if (r->zint) {
+        int64_t z = (r->Zr + r->dZ * (int64_t)i) >> Z_FRAC;
+        z = z > 0 ? z : 0;
+        z = z < r->zmax ? z : r->zmax;
+        return (uint32_t)z;
+    }
+    return quantize_depth(r->zrow + r->dzdx * (double)i, scale);
 }
 
 /* Blend factor f for the four channels (spec digest §2.6). */
@@ -111,8 +167,8 @@ static ALWAYS_INLINE uint32_t output_pixel(const struct frag_state *fs, int blen
     } else {
         o[0] = c[0]; o[1] = c[1]; o[2] = c[2]; o[3] = c[3];
     }
-    uint32_t a = fs->dest_has_alpha ? to_unorm8(o[3]) : 0xffu;
-    uint32_t p = (a << 24) | (to_unorm8(o[0]) << 16) | (to_unorm8(o[1]) << 8) | to_unorm8(o[2]);
+    uint32_t a = fs->dest_has_alpha ? to_byte(o[3]) : 0xffu;
+    uint32_t p = (a << 24) | (to_byte(o[0]) << 16) | (to_byte(o[1]) << 8) | to_byte(o[2]);
     return (p & ~fs->keep_mask) | (old & fs->keep_mask);
 }
 
@@ -123,30 +179,22 @@ static ALWAYS_INLINE int alpha_passes(const struct frag_state *fs, float a)
     return compare(fs->alphafunc, (uint32_t)a8, (uint32_t)fs->alpharef);
 }
 
-static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, int y, int xl, int xr,
-                                    const int ztest, const int zwrite, const int zfunc,
-                                    const int dclass, const int flat, const int spec,
-                                    const int alphatest, const int blend, const int plain_write,
-                                    const int phong)
+/* Generic span: every state, in batches. */
+static void span_generic(struct context *ctx, const struct tri *t, int y, int xl, int xr)
 {
     const struct frag_state *fs = &ctx->d.fs;
     const struct d3d9emu_target *tg = &ctx->state.target;
+    const int ztest = fs->ztest, zwrite = fs->zwrite, zfunc = fs->zfunc, dclass = fs->dclass;
+    const int phong = ctx->d.phong, flat = fs->flat, spec = fs->specular && !phong;
+    const int persp = t->persp;
     uint32_t *crow = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch);
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     const double scale = fs->zscale;
-    const double dzdx = t->dzdx;
-    const double zrow = t->z0 + dzdx * ((double)xl - t->ox) + t->dzdy * ((double)y - t->oy);
-    const int persp = t->persp;
-    const double rx = (double)xl - t->ox, ry = (double)y - t->oy;
-    const float iwrow = (float)((double)t->iw0 + (double)t->diwdx * rx + (double)t->diwdy * ry);
-    const float diw = t->diwdx;
     const int nc = phong ? ctx->d.nv : (spec ? 8 : 4);
-    float vrow[MAXV], dv[MAXV];
-    for (int j = 0; j < nc; j++) {
-        vrow[j] = (float)((double)t->a0[j] + (double)t->dadx[j] * rx + (double)t->dady[j] * ry);
-        dv[j] = t->dadx[j];
-    }
+    struct row r;
+    row_setup(ctx, t, y, xl, nc, &r);
 
+    ctx->stats.generic_spans++;
     ctx->stats.fragments += (uint64_t)(xr - xl + 1);
     for (int xc = xl; xc <= xr; xc += BATCH) {
         const int n = xr - xc + 1 < BATCH ? xr - xc + 1 : BATCH;
@@ -157,35 +205,24 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
         int any = 0;
 
         if (ztest) {
-            if (dclass == DEPTH_16) {
-                const uint16_t *dp = (const uint16_t *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zq[i] = quantize_depth(zrow + dzdx * (double)(off + i), scale);
-                    m[i] = (uint8_t)compare(zfunc, zq[i], dp[i]);
-                    any |= m[i];
-                }
-            } else if (dclass == DEPTH_24) {
-                const uint32_t *dp = (const uint32_t *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zq[i] = quantize_depth(zrow + dzdx * (double)(off + i), scale);
-                    m[i] = (uint8_t)compare(zfunc, zq[i], dp[i] >> 8);
-                    any |= m[i];
-                }
-            } else if (dclass == DEPTH_32) {
-                const uint32_t *dp = (const uint32_t *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zq[i] = quantize_depth(zrow + dzdx * (double)(off + i), scale);
-                    m[i] = (uint8_t)compare(zfunc, zq[i], dp[i]);
-                    any |= m[i];
-                }
-            } else {
+            if (dclass == DEPTH_32F) {
                 const float *dp = (const float *)drow + xc;
                 for (int i = 0; i < n; i++) {
-                    double z = sat_d(zrow + dzdx * (double)(off + i));
-                    zf[i] = (float)z;
+                    zf[i] = (float)sat_d(r.zrow + r.dzdx * (double)(off + i));
                     m[i] = (uint8_t)compare_f(zfunc, zf[i], dp[i]);
                     any |= m[i];
                 }
+            } else {
+                for (int i = 0; i < n; i++) zq[i] = depth_at(&r, off + i, scale);
+                if (dclass == DEPTH_16) {
+                    const uint16_t *dp = (const uint16_t *)drow + xc;
+                    for (int i = 0; i < n; i++) m[i] = (uint8_t)compare(zfunc, zq[i], dp[i]);
+                } else {
+                    const uint32_t *dp = (const uint32_t *)drow + xc;
+                    const int shift = dclass == DEPTH_24 ? 8 : 0;
+                    for (int i = 0; i < n; i++) m[i] = (uint8_t)compare(zfunc, zq[i], dp[i] >> shift);
+                }
+                for (int i = 0; i < n; i++) any |= m[i];
             }
             if (!any) continue;
         } else {
@@ -194,43 +231,45 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
 
         /* colour from the varyings */
         float c[4][BATCH];
-        float sp[3][BATCH];
         if (phong) {
             for (int i = 0; i < n; i++) {
                 if (!m[i]) continue;
-                float w = persp ? 1.0f / (iwrow + diw * (float)(off + i)) : 1.0f;
+                float w = persp ? 1.0f / (r.iw + r.diw * (float)(off + i)) : 1.0f;
                 float p[MAXV], o[4];
-                for (int j = 0; j < nc; j++) p[j] = (vrow[j] + dv[j] * (float)(off + i)) * w;
+                for (int j = 0; j < nc; j++) p[j] = (r.v[j] + r.dv[j] * (float)(off + i)) * w;
                 phong_pixel(&ctx->d, p, o);
                 c[0][i] = o[0]; c[1][i] = o[1]; c[2][i] = o[2]; c[3][i] = o[3];
             }
-        } else if (flat) {
-            for (int j = 0; j < 4; j++)
-                for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
-            if (spec)
-                for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
-        } else if (persp) {
-            float w[BATCH];
-            for (int i = 0; i < n; i++) w[i] = 1.0f / (iwrow + diw * (float)(off + i));
-            for (int j = 0; j < 4; j++)
-                for (int i = 0; i < n; i++) c[j][i] = (vrow[j] + dv[j] * (float)(off + i)) * w[i];
-            if (spec)
-                for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++)
-                        sp[j][i] = (vrow[4 + j] + dv[4 + j] * (float)(off + i)) * w[i];
         } else {
-            for (int j = 0; j < 4; j++)
-                for (int i = 0; i < n; i++) c[j][i] = vrow[j] + dv[j] * (float)(off + i);
+            float sp[3][BATCH];
+            if (flat) {
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
+                if (spec)
+                    for (int j = 0; j < 3; j++)
+                        for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
+            } else if (persp) {
+                float w[BATCH];
+                for (int i = 0; i < n; i++) w[i] = 1.0f / (r.iw + r.diw * (float)(off + i));
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < n; i++) c[j][i] = (r.v[j] + r.dv[j] * (float)(off + i)) * w[i];
+                if (spec)
+                    for (int j = 0; j < 3; j++)
+                        for (int i = 0; i < n; i++)
+                            sp[j][i] = (r.v[4 + j] + r.dv[4 + j] * (float)(off + i)) * w[i];
+            } else {
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < n; i++) c[j][i] = r.v[j] + r.dv[j] * (float)(off + i);
+                if (spec)
+                    for (int j = 0; j < 3; j++)
+                        for (int i = 0; i < n; i++) sp[j][i] = r.v[4 + j] + r.dv[4 + j] * (float)(off + i);
+            }
             if (spec)
                 for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++) sp[j][i] = vrow[4 + j] + dv[4 + j] * (float)(off + i);
+                    for (int i = 0; i < n; i++) c[j][i] += sp[j][i];
         }
-        if (spec)
-            for (int j = 0; j < 3; j++)
-                for (int i = 0; i < n; i++) c[j][i] += sp[j][i];
 
-        if (alphatest) {
+        if (fs->alphatest) {
             any = 0;
             for (int i = 0; i < n; i++) {
                 m[i] &= (uint8_t)alpha_passes(fs, c[3][i]);
@@ -260,67 +299,121 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
         }
 
         uint32_t *cp = crow + xc;
-        if (plain_write) {
-            /* no blend, all channels written, A8R8G8B8 or X8R8G8B8 */
+        if (!fs->blend && fs->writemask == 0xf) {
+            /* output_pixel without blend or mask, in a form that vectorises */
             const uint32_t amask = fs->dest_has_alpha ? 0u : 0xff000000u;
             for (int i = 0; i < n; i++) {
-                uint32_t p = (to_unorm8(c[3][i]) << 24) | (to_unorm8(c[0][i]) << 16) |
-                             (to_unorm8(c[1][i]) << 8) | to_unorm8(c[2][i]);
-                if (m[i]) cp[i] = p | amask;
+                uint32_t px = (to_byte(c[3][i]) << 24) | (to_byte(c[0][i]) << 16) |
+                              (to_byte(c[1][i]) << 8) | to_byte(c[2][i]) | amask;
+                cp[i] = m[i] ? px : cp[i];
             }
         } else {
             for (int i = 0; i < n; i++) {
                 if (!m[i]) continue;
                 float px[4] = {c[0][i], c[1][i], c[2][i], c[3][i]};
-                cp[i] = output_pixel(fs, blend, px, cp[i]);
+                cp[i] = output_pixel(fs, fs->blend, px, cp[i]);
             }
         }
     }
 }
 
-static void span_generic(struct context *ctx, const struct tri *t, int y, int xl, int xr)
+/* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
+ * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants.
+ * One fused loop. */
+static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, int y, int xl, int xr,
+                                    const int ztest, const int zfunc, const int flat, const int spec)
 {
-    const struct frag_state *fs = &ctx->d.fs;
-    ctx->stats.generic_spans++;
-    const int phong = ctx->d.phong;
-    span_impl(ctx, t, y, xl, xr, fs->ztest, fs->zwrite, fs->zfunc, fs->dclass, fs->flat,
-              fs->specular && !phong, fs->alphatest, fs->blend, 0, phong);
-}
-
-/* Fast paths: the textbook states (depth LESSEQUAL or LESS on D24, write on, no alpha test,
- * no blend, all channels written), Gouraud or flat, with or without specular. */
-#define FAST_SPAN(name, zfunc, flat, spec)                                              \
-    static void name(struct context *ctx, const struct tri *t, int y, int xl, int xr)   \
-    {                                                                                  \
-        ctx->stats.fast_spans++;                                                       \
-        span_impl(ctx, t, y, xl, xr, 1, 1, zfunc, DEPTH_24, flat, spec, 0, 0, 1, 0);   \
+    const struct d3d9emu_target *tg = &ctx->state.target;
+    struct row r;
+    row_setup(ctx, t, y, xl, spec ? 8 : 4, &r);
+    if (ztest && !r.zint) {         /* a degenerate sliver: the generic loop's double depth */
+        span_generic(ctx, t, y, xl, xr);
+        return;
     }
-FAST_SPAN(span_le_gouraud, D3DCMP_LESSEQUAL, 0, 0)
-FAST_SPAN(span_le_gouraud_spec, D3DCMP_LESSEQUAL, 0, 1)
-FAST_SPAN(span_le_flat, D3DCMP_LESSEQUAL, 1, 0)
-FAST_SPAN(span_less_gouraud, D3DCMP_LESS, 0, 0)
-FAST_SPAN(span_less_gouraud_spec, D3DCMP_LESS, 0, 1)
-
-static void span_nodepth_gouraud(struct context *ctx, const struct tri *t, int y, int xl, int xr)
-{
     ctx->stats.fast_spans++;
-    span_impl(ctx, t, y, xl, xr, 0, 0, D3DCMP_ALWAYS, DEPTH_NONE, 0, 0, 0, 0, 1, 0);
+    ctx->stats.fragments += (uint64_t)(xr - xl + 1);
+    uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + xl;
+    uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + xl : NULL;
+    const int n = xr - xl + 1;
+    const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
+    const int64_t Zr = r.Zr, dZ = r.dZ, zmax = r.zmax;
+    const float v0 = r.v[0], v1 = r.v[1], v2 = r.v[2], v3 = r.v[3];
+    const float d0 = r.dv[0], d1 = r.dv[1], d2 = r.dv[2], d3 = r.dv[3];
+    const float s0 = r.v[4], s1 = r.v[5], s2 = r.v[6], e0 = r.dv[4], e1 = r.dv[5], e2 = r.dv[6];
+    const float iw = r.iw, diw = r.diw;
+    const float f0 = t->flat[0], f1 = t->flat[1], f2 = t->flat[2], f3 = t->flat[3];
+    const float g0 = t->flat[4], g1 = t->flat[5], g2 = t->flat[6];
+
+#define FAST_LOOP(PERSP)                                                                    \
+    for (int64_t i = 0, zacc = Zr; i < n; i++, zacc += dZ) {                               \
+        int64_t z = zacc >> Z_FRAC;                                                        \
+        z = z > 0 ? z : 0;                                                                 \
+        z = z < zmax ? z : zmax;                                                           \
+        const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;                          \
+        const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;                         \
+        const float fi = (float)i;                                                         \
+        const float w = PERSP ? 1.0f / (iw + diw * fi) : 1.0f;                             \
+        float c0, c1, c2, c3;                                                              \
+        if (flat) {                                                                        \
+            c0 = f0; c1 = f1; c2 = f2; c3 = f3;                                            \
+        } else if (PERSP) {                                                                \
+            c0 = (v0 + d0 * fi) * w; c1 = (v1 + d1 * fi) * w;                              \
+            c2 = (v2 + d2 * fi) * w; c3 = (v3 + d3 * fi) * w;                              \
+        } else {                                                                           \
+            c0 = v0 + d0 * fi; c1 = v1 + d1 * fi; c2 = v2 + d2 * fi; c3 = v3 + d3 * fi;    \
+        }                                                                                  \
+        if (spec) {                                                                        \
+            if (flat) { c0 += g0; c1 += g1; c2 += g2; }                                    \
+            else if (PERSP) { c0 += (s0 + e0 * fi) * w; c1 += (s1 + e1 * fi) * w;          \
+                              c2 += (s2 + e2 * fi) * w; }                                  \
+            else { c0 += s0 + e0 * fi; c1 += s1 + e1 * fi; c2 += s2 + e2 * fi; }           \
+        }                                                                                  \
+        const uint32_t px = (to_byte(c3) << 24) | (to_byte(c0) << 16) | (to_byte(c1) << 8) | \
+                            to_byte(c2) | amask;                                           \
+        cp[i] = pass ? px : cp[i];                                                         \
+        if (ztest) dp[i] = pass ? (zq << 8) | (old & 0xffu) : old;                         \
+    }
+    if (t->persp && !flat) {
+        FAST_LOOP(1)
+    } else {
+        FAST_LOOP(0)
+    }
+#undef FAST_LOOP
 }
+
+/* The fast spans: [ztest ? zfunc : 0][flat][spec]. */
+#define FAST_SPAN(zt, zf, fl, sp)                                                            \
+    static void span_fast_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t, \
+                                                   int y, int xl, int xr)                   \
+    {                                                                                       \
+        span_fast(ctx, t, y, xl, xr, zt, zf, fl, sp);                                       \
+    }
+#define FAST_SPANS(zt, zf) FAST_SPAN(zt, zf, 0, 0) FAST_SPAN(zt, zf, 0, 1) \
+                           FAST_SPAN(zt, zf, 1, 0) FAST_SPAN(zt, zf, 1, 1)
+FAST_SPANS(0, 0)
+FAST_SPANS(1, 1) FAST_SPANS(1, 2) FAST_SPANS(1, 3) FAST_SPANS(1, 4)
+FAST_SPANS(1, 5) FAST_SPANS(1, 6) FAST_SPANS(1, 7) FAST_SPANS(1, 8)
+#define FAST_ROW(zt, zf) {{span_fast_##zt##_##zf##_0_0, span_fast_##zt##_##zf##_0_1}, \
+                          {span_fast_##zt##_##zf##_1_0, span_fast_##zt##_##zf##_1_1}}
+static const span_fn fast_spans[9][2][2] = {
+    FAST_ROW(0, 0), FAST_ROW(1, 1), FAST_ROW(1, 2), FAST_ROW(1, 3), FAST_ROW(1, 4),
+    FAST_ROW(1, 5), FAST_ROW(1, 6), FAST_ROW(1, 7), FAST_ROW(1, 8),
+};
 
 span_fn choose_span(struct context *ctx)
 {
     const struct frag_state *fs = &ctx->d.fs;
     if (ctx->state.options & D3D9EMU_OPT_FORCE_GENERIC || ctx->d.phong) return span_generic;
     if (fs->alphatest || fs->blend || fs->writemask != 0xf) return span_generic;
-    if (!fs->ztest) return (!fs->flat && !fs->specular) ? span_nodepth_gouraud : span_generic;
-    if (!fs->zwrite || fs->dclass != DEPTH_24) return span_generic;
-    if (fs->zfunc == D3DCMP_LESSEQUAL) {
-        if (fs->flat) return fs->specular ? span_generic : span_le_flat;
-        return fs->specular ? span_le_gouraud_spec : span_le_gouraud;
+    if (ctx->state.target.color_format != D3DFMT_A8R8G8B8 && ctx->state.target.color_format != D3DFMT_X8R8G8B8)
+        return span_generic;
+    int z = 0;
+    if (fs->ztest) {
+        if (!fs->zwrite || fs->dclass != DEPTH_24 || fs->zfunc < D3DCMP_NEVER || fs->zfunc > D3DCMP_ALWAYS)
+            return span_generic;
+        z = fs->zfunc;
     }
-    if (fs->zfunc == D3DCMP_LESS && !fs->flat)
-        return fs->specular ? span_less_gouraud_spec : span_less_gouraud;
-    return span_generic;
+    return fast_spans[z][fs->flat != 0][fs->specular != 0];
 }
 
 /* One fragment with its final varyings (lines and points): the same stages and arithmetic. */
