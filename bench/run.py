@@ -14,7 +14,8 @@ import statistics
 import sys
 import time
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # numpy's BLAS threads spin on the other core
+import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "samples"))
@@ -90,7 +91,179 @@ def scene_fill(repeats):
             "mpix_per_s": round(pixels / t / 1e6, 1)}
 
 
-SCENES = {"color_cube": scene_color_cube, "fill": scene_fill}
+def build_point_light_scene(dev, shade=None):
+    """The issue's point-light scene: a 100x100-vertex grid over 100x100 units, 10 cylinders
+    and 10 spheres in two rows, one point light at (0, 10, 0); 800x600."""
+    n = 100
+    span = 100.0
+    xs = np.linspace(-span / 2, span / 2, n, dtype=np.float32)
+    gx, gz = np.meshgrid(xs, xs[::-1])
+    verts = np.zeros((n * n, 6), np.float32)
+    verts[:, 0], verts[:, 2], verts[:, 4] = gx.ravel(), gz.ravel(), 1.0
+    idx = []
+    for i in range(n - 1):
+        for j in range(n - 1):
+            a, b, c, d = i * n + j, i * n + j + 1, (i + 1) * n + j, (i + 1) * n + j + 1
+            idx += [a, b, c, c, b, d]
+    idx = np.array(idx, np.uint16)
+    vb = dev.CreateVertexBuffer(verts.nbytes, D3DUSAGE_WRITEONLY, 0, D3DPOOL_MANAGED)
+    vb.Lock(0, 0, 0, np.float32)[:] = verts.ravel()
+    vb.Unlock()
+    ib = dev.CreateIndexBuffer(idx.nbytes, D3DUSAGE_WRITEONLY, D3DFMT_INDEX16, D3DPOOL_MANAGED)
+    ib.Lock(0, 0, 0)[:] = idx
+    ib.Unlock()
+    decl = dev.CreateVertexDeclaration([
+        D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, 0, D3DDECLUSAGE_POSITION, 0),
+        D3DVERTEXELEMENT9(0, 12, D3DDECLTYPE_FLOAT3, 0, D3DDECLUSAGE_NORMAL, 0), D3DDECL_END()])
+    cyl = D3DXCreateCylinder(dev, 1, 1, 6, 20, 20)
+    sph = D3DXCreateSphere(dev, 1, 20, 20)
+
+    def mtrl(a, d, s, p):
+        m = D3DMATERIAL9()
+        m.Ambient, m.Diffuse, m.Specular, m.Power = a, d, s, p
+        return m
+    blue, red, green, white = (D3DXCOLOR(0, 0, 1, 1), D3DXCOLOR(1, 0, 0, 1), D3DXCOLOR(0, 1, 0, 1),
+                               D3DXCOLOR(1, 1, 1, 1))
+    grid_m, cyl_m, sph_m = mtrl(blue, blue, white, 16), mtrl(red, red, white, 16), mtrl(green, green, white, 16)
+    light = D3DLIGHT9()
+    light.Type = D3DLIGHT_POINT
+    light.Ambient = D3DXCOLOR(0.4, 0.4, 0.4, 1)
+    light.Diffuse = white
+    light.Specular = D3DXCOLOR(0.6, 0.6, 0.6, 1)
+    light.Position = D3DXVECTOR3(0, 10, 0)
+    light.Range = 1000
+    light.Attenuation1 = 0.1
+    dev.SetLight(0, light)
+    dev.LightEnable(0, TRUE)
+    dev.SetRenderState(D3DRS_SPECULARENABLE, TRUE)
+    if shade:
+        dev.SetRenderState(D3DRS_SHADEMODE, shade)
+    view = D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 40, -40), D3DXVECTOR3(0, 0, 0), D3DXVECTOR3(0, 1, 0))
+    proj = D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 800 / 600, 1, 1000)
+    dev.SetTransform(D3DTS_VIEW, view)
+    dev.SetTransform(D3DTS_PROJECTION, proj)
+    rot = D3DXMatrixRotationX(None, D3DX_PI * 0.5)
+    cyl_worlds = [rot * D3DXMatrixTranslation(None, x, 3, z) for x in (-10, 10) for z in range(-20, 21, 10)]
+    sph_worlds = [D3DXMatrixTranslation(None, x, 7, z) for x in (-10, 10) for z in range(-20, 21, 10)]
+    ident = D3DXMatrixIdentity(None)
+
+    def draw():
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFFFFFFFF, 1.0, 0)
+        dev.BeginScene()
+        dev.SetTransform(D3DTS_WORLD, ident)
+        dev.SetMaterial(grid_m)
+        dev.SetStreamSource(0, vb, 0, 24)
+        dev.SetIndices(ib)
+        dev.SetVertexDeclaration(decl)
+        dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, n * n, 0, len(idx) // 3)
+        dev.SetMaterial(cyl_m)
+        for w in cyl_worlds:
+            dev.SetTransform(D3DTS_WORLD, w)
+            cyl.DrawSubset(0)
+        dev.SetMaterial(sph_m)
+        for w in sph_worlds:
+            dev.SetTransform(D3DTS_WORLD, w)
+            sph.DrawSubset(0)
+        dev.EndScene()
+    return draw
+
+
+def scene_point_light(repeats, shade=None, name="point_light"):
+    dev = make_device(800, 600)
+    draw = build_point_light_scene(dev, shade)
+    before = dict(dev.stats)
+
+    def frame():
+        draw()
+        readback(dev)
+    t = timed(frame, repeats)
+    after = dev.stats
+    frames = repeats + 2
+    tris = (after["triangles"] - before["triangles"]) // frames
+    frags = (after["fragments"] - before["fragments"]) // frames
+    return {"scene": name, "size": "800x600", "frame_ms": round(t * 1e3, 3), "triangles": tris,
+            "fragments": frags}
+
+
+def scene_point_light_phong(repeats):
+    return scene_point_light(repeats, D3DSHADE_PHONG, "point_light_phong")
+
+
+def scene_tiny_tris(repeats):
+    """100,000 random front-facing triangles of 10 px^2, random depth, per-vertex colours."""
+    w, h = 800, 600
+    dev = make_device(w, h)
+    rng = np.random.default_rng(1)
+    n = 100_000
+    centre = rng.uniform([5, 5], [w - 5, h - 5], (n, 2))
+    ang = rng.uniform(0, 2 * np.pi, n)
+    # an equilateral-ish triangle of area 10 px^2: side s with s^2 sqrt(3)/4 = 10
+    s = np.sqrt(40 / np.sqrt(3))
+    pts = np.zeros((n, 3, 2))
+    for k in range(3):
+        a = ang + k * 2 * np.pi / 3     # increasing angle in y-down coordinates: clockwise
+        pts[:, k, 0] = centre[:, 0] + s / np.sqrt(3) * np.cos(a)
+        pts[:, k, 1] = centre[:, 1] + s / np.sqrt(3) * np.sin(a)
+    dt = np.dtype([("p", "<f4", 4), ("c", "<u4")])
+    v = np.zeros((n, 3), dt)
+    v["p"][..., :2] = pts
+    v["p"][..., 2] = rng.uniform(0, 1, (n, 1))
+    v["p"][..., 3] = 1.0
+    v["c"] = rng.integers(0, 2**32, (n, 3), dtype=np.uint32) | 0xFF000000
+    v = v.ravel()
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
+
+    def frame():
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0, 1.0, 0)
+        dev.BeginScene()
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, dt.itemsize)
+        dev.EndScene()
+        readback(dev)
+    before = dev.stats["triangles_rasterized"]
+    t = timed(frame, repeats)
+    drawn = (dev.stats["triangles_rasterized"] - before) // (repeats + 2)
+    return {"scene": "tiny_tris", "size": "800x600", "frame_ms": round(t * 1e3, 3),
+            "mtri_per_s": round(n / t / 1e6, 2), "rasterized": drawn}
+
+
+def scene_draw_overhead(repeats):
+    """1,000 x (SetTransform + SetMaterial + DrawSubset of a 12-triangle box): the Python cost
+    per draw call beyond the C work (the same draws issued straight to the C entry point)."""
+    dev = make_device(800, 600)
+    box = D3DXCreateBox(dev, 1, 1, 1)
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -30), D3DXVECTOR3(0, 0, 0),
+                                                    D3DXVECTOR3(0, 1, 0)))
+    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 4 / 3, 1, 100))
+    worlds = [D3DXMatrixTranslation(None, (k % 40) - 20, (k // 40) - 12, 0) for k in range(1000)]
+    m = D3DMATERIAL9()
+    m.Diffuse = D3DXCOLOR(1, 1, 1, 1)
+    dev.LightEnable(0, TRUE)
+
+    def api():
+        for w in worlds:
+            dev.SetTransform(D3DTS_WORLD, w)
+            dev.SetMaterial(m)
+            box.DrawSubset(0)
+    t_api = timed(api, repeats)
+    from d3d9emu._ffi import lib as _lib
+    box.DrawSubset(0)                       # leaves the box's declaration, stream and indices bound
+    ctx, desc = dev._ctx, dev._desc
+    world_slot = dev._matrix_slots[D3DTS_WORLD]
+    from d3d9emu._ffi import ffi as _ffi
+
+    def c_only():
+        for w in worlds:
+            _ffi.memmove(world_slot, w, 64)
+            _lib.d3d9emu_draw(ctx, desc)
+    t_c = timed(c_only, repeats)
+    return {"scene": "draw_overhead", "draws": 1000, "us_per_draw": round(t_api / 1000 * 1e6, 2),
+            "c_us_per_draw": round(t_c / 1000 * 1e6, 2),
+            "python_us_per_draw": round((t_api - t_c) / 1000 * 1e6, 2)}
+
+
+SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": scene_point_light,
+          "point_light_phong": scene_point_light_phong, "tiny_tris": scene_tiny_tris,
+          "draw_overhead": scene_draw_overhead}
 
 
 def main(argv=None):
