@@ -12,6 +12,12 @@
  * gives bit-identical frames.
  */
 #include "internal.h"
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define HAVE_AVX512 1
+#else
+#define HAVE_AVX512 0
+#endif
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
 
@@ -317,6 +323,95 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
     }
 }
 
+#if HAVE_AVX512
+/* The fused loop of span_fast, 16 pixels per step with AVX-512; the tail is a lane mask, so
+ * short spans need no scalar epilogue. Every operation is the scalar loop's, in the same
+ * order (no FMA), so the pixels are bit-identical to it and to span_generic. */
+static ALWAYS_INLINE __mmask16 depth_mask(const int zfunc, __m512i a, __m512i b)
+{
+    switch (zfunc) {
+    case D3DCMP_NEVER: return 0;
+    case D3DCMP_LESS: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_LT);
+    case D3DCMP_EQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_EQ);
+    case D3DCMP_LESSEQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_LE);
+    case D3DCMP_GREATER: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_NLE);
+    case D3DCMP_NOTEQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_NE);
+    case D3DCMP_GREATEREQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_NLT);
+    default: return 0xffff;
+    }
+}
+
+static ALWAYS_INLINE __m512i to_byte16(__m512 c)
+{
+    __m512 x = _mm512_add_ps(_mm512_mul_ps(c, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f));
+    x = _mm512_max_ps(x, _mm512_setzero_ps());          /* NaN -> 0, like to_byte */
+    x = _mm512_min_ps(x, _mm512_set1_ps(255.5f));
+    return _mm512_cvttps_epi32(x);
+}
+
+static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri *t, uint32_t *cp,
+                                           uint32_t *dp, int n, uint32_t amask, const int ztest,
+                                           const int zfunc, const int flat, const int spec,
+                                           const int persp)
+{
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+    __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(r->Zr), _mm512_mullo_epi64(lane64, _mm512_set1_epi64(r->dZ)));
+    __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
+    const __m512i zstep = _mm512_set1_epi64(r->dZ * 16), zmax = _mm512_set1_epi64(r->zmax);
+    const __m512 iw = _mm512_set1_ps(r->iw), diw = _mm512_set1_ps(r->diw), one = _mm512_set1_ps(1.0f);
+    __m512 v[7], d[7];
+    for (int j = 0; j < 7; j++) {
+        int k = j < 4 ? j : j + 0;
+        v[j] = _mm512_set1_ps(flat ? t->flat[k] : r->v[k]);
+        d[j] = _mm512_set1_ps(r->dv[k]);
+    }
+    const __m512i am = _mm512_set1_epi32((int)amask), lowbyte = _mm512_set1_epi32(0xff);
+    for (int i = 0; i < n; i += 16) {
+        const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
+        __mmask16 pass = live;
+        __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
+        if (ztest) {
+            __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
+            __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
+            zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
+            old = _mm512_maskz_loadu_epi32(live, dp + i);
+            pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
+            zlo = _mm512_add_epi64(zlo, zstep);
+            zhi = _mm512_add_epi64(zhi, zstep);
+        }
+        if (pass) {
+            const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(i)));
+            __m512 w = one;
+            if (persp && !flat) w = _mm512_div_ps(one, _mm512_add_ps(iw, _mm512_mul_ps(diw, fi)));
+            __m512 c[4];
+            for (int j = 0; j < 4; j++) {
+                if (flat) c[j] = v[j];
+                else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v[j], _mm512_mul_ps(d[j], fi)), w);
+                else c[j] = _mm512_add_ps(v[j], _mm512_mul_ps(d[j], fi));
+            }
+            if (spec) {
+                for (int j = 0; j < 3; j++) {
+                    __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
+                              : persp ? _mm512_mul_ps(_mm512_add_ps(_mm512_set1_ps(r->v[4 + j]),
+                                                                    _mm512_mul_ps(_mm512_set1_ps(r->dv[4 + j]), fi)), w)
+                                      : _mm512_add_ps(_mm512_set1_ps(r->v[4 + j]),
+                                                      _mm512_mul_ps(_mm512_set1_ps(r->dv[4 + j]), fi));
+                    c[j] = _mm512_add_ps(c[j], sj);
+                }
+            }
+            __m512i px = _mm512_or_si512(_mm512_slli_epi32(to_byte16(c[3]), 24), _mm512_slli_epi32(to_byte16(c[0]), 16));
+            px = _mm512_or_si512(px, _mm512_slli_epi32(to_byte16(c[1]), 8));
+            px = _mm512_or_si512(_mm512_or_si512(px, to_byte16(c[2])), am);
+            _mm512_mask_storeu_epi32(cp + i, pass, px);
+            if (ztest)
+                _mm512_mask_storeu_epi32(dp + i, pass, _mm512_or_si512(_mm512_slli_epi32(zq, 8),
+                                                                       _mm512_and_si512(old, lowbyte)));
+        }
+    }
+}
+#endif
+
 /* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
  * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants.
  * One fused loop. */
@@ -373,13 +468,22 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
         cp[i] = pass ? px : cp[i];                                                         \
         if (ztest) dp[i] = pass ? (zq << 8) | (old & 0xffu) : old;                         \
     }
+#if HAVE_AVX512
+    (void)v0; (void)v1; (void)v2; (void)v3; (void)d0; (void)d1; (void)d2; (void)d3; (void)s0; (void)s1;
+    (void)s2; (void)e0; (void)e1; (void)e2; (void)iw; (void)diw; (void)f0; (void)f1; (void)f2; (void)f3;
+    (void)g0; (void)g1; (void)g2; (void)Zr; (void)dZ; (void)zmax;
+    if (t->persp && !flat) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
+    else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
+#else
     if (t->persp && !flat) {
         FAST_LOOP(1)
     } else {
         FAST_LOOP(0)
     }
+#endif
 #undef FAST_LOOP
 }
+
 
 /* The fast spans: [ztest ? zfunc : 0][flat][spec]. */
 #define FAST_SPAN(zt, zf, fl, sp)                                                            \

@@ -1,0 +1,84 @@
+"""Every fast path has a generic twin: with D3D9EMU_OPT_FORCE_GENERIC the frames must be
+bit-identical (DESIGN §2). Scenes cover each fast-path key and the samples."""
+import os
+import sys
+
+import numpy as np
+import pytest
+
+from helpers import draw_tl, make_device, tl_vertices
+from d3d9emu import *
+from d3d9emu._ffi import lib
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(__file__)), "golden"))
+from golden import render_sample  # noqa: E402
+
+
+def force_generic(dev, on):
+    if on:
+        dev._state.options |= lib.D3D9EMU_OPT_FORCE_GENERIC
+    else:
+        dev._state.options &= ~lib.D3D9EMU_OPT_FORCE_GENERIC
+
+
+def random_scene(dev, seed, zfunc, shade, spec, persp):
+    rng = np.random.default_rng(seed)
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF204060, 0.6, 0)
+    dev.SetRenderState(D3DRS_ZFUNC, zfunc)
+    dev.SetRenderState(D3DRS_SHADEMODE, shade)
+    dev.SetRenderState(D3DRS_SPECULARENABLE, spec)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    n = 60
+    dt = np.dtype([("p", "<f4", 4), ("d", "<u4"), ("s", "<u4")])
+    v = np.zeros(3 * n, dt)
+    v["p"][:, 0] = rng.uniform(-20, 120, 3 * n)
+    v["p"][:, 1] = rng.uniform(-20, 100, 3 * n)
+    v["p"][:, 2] = rng.uniform(0, 1, 3 * n)
+    v["p"][:, 3] = rng.uniform(0.2, 3, 3 * n) if persp else 1.0
+    v["d"] = rng.integers(0, 2**32, 3 * n, dtype=np.uint32)
+    v["s"] = rng.integers(0, 2**32, 3 * n, dtype=np.uint32)
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE | D3DFVF_SPECULAR)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, dt.itemsize)
+    # long, thin and tiny triangles too
+    slivers = v.copy()
+    slivers["p"][1::3, :2] = slivers["p"][0::3, :2] + rng.uniform(-0.3, 0.3, (n, 2))
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, slivers, dt.itemsize)
+    return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy()
+
+
+@pytest.mark.parametrize("zfunc", [D3DCMP_LESSEQUAL, D3DCMP_LESS, D3DCMP_GREATER, D3DCMP_ALWAYS,
+                                   D3DCMP_NOTEQUAL, D3DCMP_EQUAL, D3DCMP_NEVER, D3DCMP_GREATEREQUAL])
+@pytest.mark.parametrize("shade", [D3DSHADE_FLAT, D3DSHADE_GOURAUD])
+@pytest.mark.parametrize("spec", [0, 1])
+@pytest.mark.parametrize("persp", [False, True])
+def test_fast_spans_match_generic(zfunc, shade, spec, persp):
+    frames = []
+    for generic in (False, True):
+        dev = make_device(100, 80)
+        force_generic(dev, generic)
+        frames.append(random_scene(dev, 3, zfunc, shade, spec, persp))
+        assert (dev.stats["fast_spans"] == 0) == generic or zfunc is None
+    assert np.array_equal(frames[0][0], frames[1][0])
+    assert np.array_equal(frames[0][1], frames[1][1])
+
+
+def test_no_depth_fast_span_matches_generic():
+    frames = []
+    for generic in (False, True):
+        dev = make_device(100, 80, depth=None)
+        force_generic(dev, generic)
+        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+        rng = np.random.default_rng(5)
+        pts = rng.uniform(-10, 110, (90, 2))
+        draw_tl(dev, D3DPT_TRIANGLELIST, tl_vertices(pts, rng.integers(0, 2**32, 90, dtype=np.uint32)))
+        frames.append(dev.GetBackBuffer(0, 0, 0).pixels().copy())
+        assert (dev.stats["fast_spans"] == 0) == generic
+    assert np.array_equal(frames[0], frames[1])
+
+
+@pytest.mark.parametrize("name", ["color_triangle", "color_cube"])
+def test_samples_match_generic(name, monkeypatch):
+    fast = render_sample(name)
+    monkeypatch.setenv("D3D9EMU_FORCE_GENERIC", "1")
+    generic = render_sample(name)
+    assert np.array_equal(fast, generic)
