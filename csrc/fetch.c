@@ -92,10 +92,23 @@ static void fetch_one(const struct d3d9emu_draw *draw, int elem, uint32_t first,
     const struct d3d9emu_stream *s = &draw->streams[e->Stream];
     const uint8_t *base = s->data + e->Offset + (size_t)first * s->stride;
     uint32_t type = e->Type;
-    if (type == D3DDECLTYPE_FLOAT3) {          /* the common case, without the switch */
+    /* the common types without the switch */
+    if (type == D3DDECLTYPE_FLOAT3) {
         for (uint32_t i = 0; i < n; i++) {
             memcpy(out[i], base + (size_t)i * s->stride, 12);
             out[i][3] = 1.0f;
+        }
+        return;
+    }
+    if (type == D3DDECLTYPE_FLOAT4) {
+        for (uint32_t i = 0; i < n; i++) memcpy(out[i], base + (size_t)i * s->stride, 16);
+        return;
+    }
+    if (type == D3DDECLTYPE_D3DCOLOR) {
+        for (uint32_t i = 0; i < n; i++) {
+            const uint8_t *p = base + (size_t)i * s->stride;
+            out[i][0] = p[2] / 255.0f; out[i][1] = p[1] / 255.0f;
+            out[i][2] = p[0] / 255.0f; out[i][3] = p[3] / 255.0f;
         }
         return;
     }

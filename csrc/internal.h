@@ -202,6 +202,15 @@ void draw_point(struct context *ctx, const struct pvert *p, const float *var);
 /* helpers */
 static inline int64_t floordiv64(int64_t n, int64_t d)   /* d > 0 */
 {
+    if (n > -(1ll << 52) && n < (1ll << 52)) {
+        /* a correctly rounded double quotient is off by at most one: fix it up exactly
+         * (much cheaper than a 64-bit integer division) */
+        int64_t q = (int64_t)floor((double)n / (double)d);
+        int64_t r = n - q * d;
+        if (r < 0) q--;
+        else if (r >= d) q++;
+        return q;
+    }
     int64_t q = n / d;
     if ((n % d) < 0) q--;
     return q;
