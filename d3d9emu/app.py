@@ -14,7 +14,6 @@ import argparse
 import os
 
 from ._ffi import lib
-from .d3dx.image import D3DXSaveSurfaceToFile
 from .d3dx.math import D3DXCOLOR
 from .direct3d9 import Direct3DCreate9
 from .hresult import D3DError
@@ -82,11 +81,12 @@ def EnterMsgLoop(display, frames=1, dt=0.0):
 
 
 def SaveFrame(device, path):
-    """Write the device's back buffer to a PNG or BMP file (by the file's extension)."""
-    surf = device.GetBackBuffer(0, 0, lib.D3DBACKBUFFER_TYPE_MONO)
-    fmt = lib.D3DXIFF_BMP if str(path).lower().endswith(".bmp") else lib.D3DXIFF_PNG
-    D3DXSaveSurfaceToFile(path, fmt, surf, None, None)
-    surf.Release()
+    """Write the device's back buffer to a PNG or BMP file (by the file's extension) as the
+    window would have shown it: opaque RGB. (D3DXSaveSurfaceToFile of an A8R8G8B8 surface keeps
+    the alpha channel, as D3DX does - a frame cleared to 0x00000000 would look transparent.)"""
+    from PIL import Image
+    rgb = Frame(device)[:, :, :3]
+    Image.fromarray(rgb.copy(), "RGB").save(str(path), "BMP" if str(path).lower().endswith(".bmp") else "PNG")
 
 
 def Frame(device):
@@ -180,9 +180,12 @@ def InitSpotLight(position, direction, color):
 
 
 # ---------------------------------------------------------------- sample command line
-def sample_arguments(argv, name, frames=1, dt=0.0):
-    """The command line every sample takes: --out FILE (png/bmp), --frames, --dt, --ref."""
+def sample_arguments(argv, name, frames=1, dt=0.0, options=()):
+    """The command line every sample takes: --out FILE (png/bmp), --frames, --dt, --ref; a
+    sample adds its own as (flag, argparse keywords) pairs in options."""
     p = argparse.ArgumentParser(description="d3d9emu sample %s: renders headless and saves the last frame" % name)
+    for flag, kw in options:
+        p.add_argument(flag, **kw)
     p.add_argument("--out", default=name + ".png", help="image file for the last frame (.png or .bmp)")
     p.add_argument("--frames", type=int, default=frames, help="frames to run (default %(default)s)")
     p.add_argument("--dt", type=float, default=dt, help="seconds per frame (default %(default)s)")

@@ -45,7 +45,6 @@ per-face bands.
 
     python samples/point_light_grid.py --out point_light_grid.png [--shade both|gouraud|phong]
 """
-import argparse
 import math
 import sys
 
@@ -356,13 +355,10 @@ def main(argv=None):
     """Render headless and save the last frame; returns it as an (H, W, 4) RGBA array
     (1600x600 for --shade both, 800x600 otherwise)."""
     global Device, Shade, mLightTheta
-    p = argparse.ArgumentParser(add_help=False)
-    p.add_argument("--shade", choices=("both", "gouraud", "phong"), default="both")
-    known, rest = p.parse_known_args(argv)
-    if "-h" in rest or "--help" in rest:
-        print("point_light_grid: --shade both|gouraud|phong (default both: Gouraud left, Phong right)")
-    Shade = known.shade
-    args = d3d.sample_arguments(rest, "point_light_grid")
+    args = d3d.sample_arguments(argv, "point_light_grid", options=[(
+        "--shade", dict(choices=("both", "gouraud", "phong"), default="both",
+                        help="Gouraud (per vertex), Phong (per pixel), or both side by side (default)"))])
+    Shade = args.shade
     mLightTheta = 0.0
     mLightPosW.z = 0.0
     Device = d3d.InitD3D(None, Width * (2 if Shade == "both" else 1), Height, True, args.device_type)
