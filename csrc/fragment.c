@@ -65,39 +65,30 @@ static ALWAYS_INLINE uint32_t to_byte(float c)
     return (uint32_t)(int32_t)x;
 }
 
-#define Z_FRAC 24     /* fraction bits of the fixed-point depth walked along a row */
-
-/* Per-row interpolation state of a span starting at column xl. */
+/* Per-span view of the row: values at the anchor column and the span's offset from it. Pixel
+ * k of the row's walk (x = col0 + k) is interpolated from the anchor, whatever the span. */
 struct row {
-    double zrow, dzdx;           /* depth at xl and per pixel, in [0, 1] units */
-    int zint;                    /* 1: walk depth in fixed point (Zr + dZ i) >> Z_FRAC */
+    int i0;                      /* xl - col0 */
+    double zrow, dzdx;
+    int zint;
     int64_t Zr, dZ, zmax;
-    float iw, diw;               /* 1/w */
-    float v[MAXV], dv[MAXV];     /* varyings (times 1/w when the triangle is perspective) */
+    float iw, diw;
+    float v[MAXV], dv[MAXV];
 };
 
-static ALWAYS_INLINE void row_setup(const struct context *ctx, const struct tri *t, int y, int xl,
-                                    int nvary, struct row *r)
+static ALWAYS_INLINE void row_setup(const struct tri *t, int xl, int nvary, struct row *r)
 {
-    const struct frag_state *fs = &ctx->d.fs;
-    const double rx = (double)xl - t->ox, ry = (double)y - t->oy;
+    r->i0 = xl - t->col0;
+    r->zrow = t->rz;
     r->dzdx = t->dzdx;
-    r->zrow = t->z0 + t->dzdx * rx + t->dzdy * ry;
-    /* Unorm depth walks in exact 64-bit fixed point when the numbers fit (they always do but
-     * for degenerate slivers), so a long row accumulates no rounding error. */
-    const double unit = fs->zscale * (double)(1ll << Z_FRAC);
-    const double zr = r->zrow * unit, dz = r->dzdx * unit;
-    r->zint = fs->dclass != DEPTH_32F && fabs(zr) < 0x1p60 && fabs(dz) < 0x1p40;
-    r->Zr = r->dZ = r->zmax = 0;
-    if (r->zint) {
-        r->Zr = (int64_t)llrint(zr) + (1ll << (Z_FRAC - 1));
-        r->dZ = (int64_t)llrint(dz);
-        r->zmax = (int64_t)fs->zscale;
-    }
-    r->iw = (float)((double)t->iw0 + (double)t->diwdx * rx + (double)t->diwdy * ry);
+    r->zint = t->zint;
+    r->Zr = t->Z;
+    r->dZ = t->dZx;
+    r->zmax = t->zmax;
+    r->iw = (float)t->riw;
     r->diw = t->diwdx;
     for (int j = 0; j < nvary; j++) {
-        r->v[j] = (float)((double)t->a0[j] + (double)t->dadx[j] * rx + (double)t->dady[j] * ry);
+        r->v[j] = (float)t->rv[j];
         r->dv[j] = t->dadx[j];
     }
 }
@@ -198,13 +189,13 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
     const double scale = fs->zscale;
     const int nc = phong ? ctx->d.nv : (spec ? 8 : 4);
     struct row r;
-    row_setup(ctx, t, y, xl, nc, &r);
+    row_setup(t, xl, nc, &r);
 
     ctx->stats.generic_spans++;
     ctx->stats.fragments += (uint64_t)(xr - xl + 1);
     for (int xc = xl; xc <= xr; xc += BATCH) {
         const int n = xr - xc + 1 < BATCH ? xr - xc + 1 : BATCH;
-        const int off = xc - xl;
+        const int off = xc - xl + r.i0;        /* walk index of the batch's first pixel */
         uint8_t m[BATCH];
         uint32_t zq[BATCH];
         float zf[BATCH];
@@ -356,7 +347,8 @@ static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri
 {
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
-    __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(r->Zr), _mm512_mullo_epi64(lane64, _mm512_set1_epi64(r->dZ)));
+    const int64_t z0 = r->Zr + r->dZ * (int64_t)r->i0;
+    __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(z0), _mm512_mullo_epi64(lane64, _mm512_set1_epi64(r->dZ)));
     __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
     const __m512i zstep = _mm512_set1_epi64(r->dZ * 16), zmax = _mm512_set1_epi64(r->zmax);
     const __m512 iw = _mm512_set1_ps(r->iw), diw = _mm512_set1_ps(r->diw), one = _mm512_set1_ps(1.0f);
@@ -381,7 +373,7 @@ static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri
             zhi = _mm512_add_epi64(zhi, zstep);
         }
         if (pass) {
-            const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(i)));
+            const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(i + r->i0)));
             __m512 w = one;
             if (persp && !flat) w = _mm512_div_ps(one, _mm512_add_ps(iw, _mm512_mul_ps(diw, fi)));
             __m512 c[4];
@@ -420,7 +412,7 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
 {
     const struct d3d9emu_target *tg = &ctx->state.target;
     struct row r;
-    row_setup(ctx, t, y, xl, spec ? 8 : 4, &r);
+    row_setup(t, xl, spec ? 8 : 4, &r);
     if (ztest && !r.zint) {         /* a degenerate sliver: the generic loop's double depth */
         span_generic(ctx, t, y, xl, xr);
         return;
@@ -431,7 +423,8 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
     uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + xl : NULL;
     const int n = xr - xl + 1;
     const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
-    const int64_t Zr = r.Zr, dZ = r.dZ, zmax = r.zmax;
+    const int64_t dZ = r.dZ, zmax = r.zmax, Zr = r.Zr + dZ * (int64_t)r.i0;
+    const int i0 = r.i0;
     const float v0 = r.v[0], v1 = r.v[1], v2 = r.v[2], v3 = r.v[3];
     const float d0 = r.dv[0], d1 = r.dv[1], d2 = r.dv[2], d3 = r.dv[3];
     const float s0 = r.v[4], s1 = r.v[5], s2 = r.v[6], e0 = r.dv[4], e1 = r.dv[5], e2 = r.dv[6];
@@ -446,7 +439,7 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
         z = z < zmax ? z : zmax;                                                           \
         const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;                          \
         const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;                         \
-        const float fi = (float)i;                                                         \
+        const float fi = (float)(i0 + (int)i);                                             \
         const float w = PERSP ? 1.0f / (iw + diw * fi) : 1.0f;                             \
         float c0, c1, c2, c3;                                                              \
         if (flat) {                                                                        \
@@ -471,7 +464,7 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
 #if HAVE_AVX512
     (void)v0; (void)v1; (void)v2; (void)v3; (void)d0; (void)d1; (void)d2; (void)d3; (void)s0; (void)s1;
     (void)s2; (void)e0; (void)e1; (void)e2; (void)iw; (void)diw; (void)f0; (void)f1; (void)f2; (void)f3;
-    (void)g0; (void)g1; (void)g2; (void)Zr; (void)dZ; (void)zmax;
+    (void)g0; (void)g1; (void)g2; (void)Zr; (void)dZ; (void)zmax; (void)i0;
     if (t->persp && !flat) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
     else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
 #else

@@ -134,15 +134,24 @@ struct edge {
 };
 enum { EDGE_UPPER, EDGE_LOWER, EDGE_FLAT };
 
-/* A triangle ready for traversal. Interpolation origin is vertex 0, in pixel units. */
+/* A triangle ready for traversal. Interpolation is anchored at the first column col0 of its
+ * bounding box: setup.c walks the row values (at (col0, y)) down the rows, so a pixel's value
+ * depends only on its position, never on where a span (or a thread's share of rows) starts. */
+#define Z_FRAC 24     /* fraction bits of the fixed-point depth walk */
 struct tri {
     struct edge e[3];
     int y0, y1;                  /* rows to visit, inclusive */
-    double ox, oy;
-    double z0, dzdx, dzdy;
-    float iw0, diwdx, diwdy;     /* 1/w */
+    int col0;
     int persp;                   /* 0 when 1/w is the same at the three vertices */
-    float a0[MAXV], dadx[MAXV], dady[MAXV];   /* varyings (times 1/w when persp) */
+    /* depth: in [0, 1] units (double), and for unorm formats a 64-bit fixed-point walk
+     * Z(x, y) = Z + dZx (x - col0) when zint (always, but for degenerate slivers) */
+    double rz, dzdx, dzdy;
+    int zint;
+    int64_t Z, dZx, dZy, zmax;
+    double riw, diwdy;
+    float diwdx;
+    double rv[MAXV], dady[MAXV];  /* varyings (times 1/w when persp) at (col0, y) */
+    float dadx[MAXV];
     float flat[8];               /* provoking-vertex colours for D3DSHADE_FLAT */
 };
 

@@ -97,40 +97,50 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
         edge_init(&t.e[i], X[a], Y[a], X[b], Y[b], (int)row0);
     }
 
-    /* Plane equations for depth, 1/w and the varyings, from the snapped positions. */
+    /* Plane equations for depth, 1/w and the varyings, from the snapped positions, evaluated
+     * at the anchor (col0, row0). */
     const struct pvert *p0 = v[order[0]], *p1 = v[order[1]], *p2 = v[order[2]];
     const float *v0 = var[order[0]], *v1 = var[order[1]], *v2 = var[order[2]];
     double x0 = X[order[0]] / (double)SUBPIX, y0 = Y[order[0]] / (double)SUBPIX;
     double ex1 = X[order[1]] / (double)SUBPIX - x0, ey1 = Y[order[1]] / (double)SUBPIX - y0;
     double ex2 = X[order[2]] / (double)SUBPIX - x0, ey2 = Y[order[2]] / (double)SUBPIX - y0;
     double ia = (double)(SUBPIX * SUBPIX) / (double)area;
-    t.ox = x0;
-    t.oy = y0;
+    const double rx = (double)col0 - x0, ry = (double)row0 - y0;
+    t.col0 = (int)col0;
 #define PLANE(a0, a1, a2, A, DX, DY)                                   \
     do {                                                               \
         double d1 = (double)(a1) - (double)(a0), d2 = (double)(a2) - (double)(a0); \
-        A = (a0);                                                      \
         DX = (d1 * ey2 - d2 * ey1) * ia;                               \
         DY = (d2 * ex1 - d1 * ex2) * ia;                               \
+        A = (double)(a0) + DX * rx + DY * ry;                          \
     } while (0)
-    PLANE(p0->sz, p1->sz, p2->sz, t.z0, t.dzdx, t.dzdy);
-    double iw0, diwdx, diwdy;
-    PLANE(p0->rhw, p1->rhw, p2->rhw, iw0, diwdx, diwdy);
-    t.iw0 = (float)iw0;
+    PLANE(p0->sz, p1->sz, p2->sz, t.rz, t.dzdx, t.dzdy);
+    /* Unorm depth walks in exact 64-bit fixed point when the numbers fit (they do but for
+     * degenerate slivers), so long rows and tall triangles accumulate no rounding. */
+    const struct frag_state *fs = &d->fs;
+    const double unit = fs->zscale * (double)(1ll << Z_FRAC);
+    const double zr = t.rz * unit, zx = t.dzdx * unit, zy = t.dzdy * unit;
+    t.zint = fs->dclass != DEPTH_32F && fabs(zr) < 0x1p60 && fabs(zx) < 0x1p40 && fabs(zy) < 0x1p40;
+    t.Z = t.dZx = t.dZy = 0;
+    t.zmax = (int64_t)fs->zscale;
+    if (t.zint) {
+        t.Z = (int64_t)llrint(zr) + (1ll << (Z_FRAC - 1));
+        t.dZx = (int64_t)llrint(zx);
+        t.dZy = (int64_t)llrint(zy);
+    }
+    double diwdx;
+    PLANE(p0->rhw, p1->rhw, p2->rhw, t.riw, diwdx, t.diwdy);
     t.diwdx = (float)diwdx;
-    t.diwdy = (float)diwdy;
     t.persp = !(p0->rhw == p1->rhw && p1->rhw == p2->rhw);
     const int nv = d->nv;
     for (int j = 0; j < nv; j++) {
-        double a0, ax, ay;
+        double ax;
         if (t.persp) {
-            PLANE((double)v0[j] * p0->rhw, (double)v1[j] * p1->rhw, (double)v2[j] * p2->rhw, a0, ax, ay);
+            PLANE((double)v0[j] * p0->rhw, (double)v1[j] * p1->rhw, (double)v2[j] * p2->rhw, t.rv[j], ax, t.dady[j]);
         } else {
-            PLANE(v0[j], v1[j], v2[j], a0, ax, ay);
+            PLANE(v0[j], v1[j], v2[j], t.rv[j], ax, t.dady[j]);
         }
-        t.a0[j] = (float)a0;
         t.dadx[j] = (float)ax;
-        t.dady[j] = (float)ay;
     }
 #undef PLANE
     if (d->fs.flat) memcpy(t.flat, provoking, (size_t)(nv < 8 ? nv : 8) * sizeof(float));
@@ -150,5 +160,10 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
         edge_step(&t.e[0]);
         edge_step(&t.e[1]);
         edge_step(&t.e[2]);
+        /* next row's anchor values */
+        t.rz += t.dzdy;
+        t.Z += t.dZy;
+        t.riw += t.diwdy;
+        for (int j = 0; j < nv; j++) t.rv[j] += t.dady[j];
     }
 }
