@@ -67,6 +67,19 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
     return D3D_OK;
 }
 
+/* Primitives per chunk of a large non-indexed draw: its transformed vertices stay in cache
+ * between the vertex stage and assembly. */
+#define CHUNK_PRIMITIVES 1024
+
+static void run_vertices_and_primitives(struct context *ctx, const struct d3d9emu_draw *draw,
+                                        uint32_t first, uint32_t n)
+{
+    fetch_inputs(ctx, draw, first, n);
+    process_vertices(ctx, draw->decl, n);
+    draw_primitives(ctx, draw, first);
+    ctx->stats.vertices += n;
+}
+
 HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
 {
     struct context *ctx = (struct context *)c;
@@ -76,11 +89,23 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     HRESULT hr = begin_draw(ctx, draw, &first, &n);
     if (hr != D3D_OK) return hr;
     derive_state(ctx, draw->decl);
-    fetch_inputs(ctx, draw, first, n);
-    process_vertices(ctx, draw->decl, n);
-    draw_primitives(ctx, draw, first);
+    const uint32_t type = draw->primitive_type;
+    if (draw->index_size == 0 && draw->primitive_count > CHUNK_PRIMITIVES && type != D3DPT_TRIANGLEFAN) {
+        /* Lists split anywhere; strips at even primitives, which keeps the winding parity. */
+        const uint32_t per = (uint32_t)vertices_for(type, 1) - (type == D3DPT_TRIANGLESTRIP ? 2
+                             : type == D3DPT_LINESTRIP ? 1 : 0);
+        struct d3d9emu_draw sub = *draw;
+        for (uint32_t k = 0; k < draw->primitive_count; k += CHUNK_PRIMITIVES) {
+            sub.primitive_count = draw->primitive_count - k < CHUNK_PRIMITIVES ? draw->primitive_count - k
+                                                                             : CHUNK_PRIMITIVES;
+            sub.first_vertex = draw->first_vertex + k * per;
+            run_vertices_and_primitives(ctx, &sub, sub.first_vertex,
+                                        (uint32_t)vertices_for(type, sub.primitive_count));
+        }
+    } else {
+        run_vertices_and_primitives(ctx, draw, first, n);
+    }
     ctx->stats.draws++;
-    ctx->stats.vertices += n;
     return D3D_OK;
 }
 

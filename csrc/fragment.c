@@ -340,66 +340,117 @@ static ALWAYS_INLINE __m512i to_byte16(__m512 c)
     return _mm512_cvttps_epi32(x);
 }
 
+/* The shading of one block of 16 horizontally adjacent pixels, walk index k0 .. k0 + 15 of
+ * the row r (x = col0 + k), for the lanes in live. */
+static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint32_t *cp, uint32_t *dp,
+                                  int k0, __mmask16 live, uint32_t amask, const int ztest,
+                                  const int zfunc, const int flat, const int spec, const int persp)
+{
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __mmask16 pass = live;
+    __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
+    if (ztest) {
+        const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+        const __m512i dz = _mm512_set1_epi64(r->dZ), zmax = _mm512_set1_epi64(r->zmax);
+        const __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(r->Zr + r->dZ * (int64_t)k0),
+                                             _mm512_mullo_epi64(lane64, dz));
+        const __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
+        __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
+        __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
+        zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
+        old = _mm512_maskz_loadu_epi32(live, dp);
+        pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
+    }
+    if (!pass) return;
+    const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(k0)));
+    const __m512 one = _mm512_set1_ps(1.0f);
+    __m512 w = one;
+    if (persp && !flat)
+        w = _mm512_div_ps(one, _mm512_add_ps(_mm512_set1_ps(r->iw), _mm512_mul_ps(_mm512_set1_ps(r->diw), fi)));
+    __m512 c[4];
+    for (int j = 0; j < 4; j++) {
+        const __m512 v = _mm512_set1_ps(flat ? t->flat[j] : r->v[j]), d = _mm512_set1_ps(r->dv[j]);
+        if (flat) c[j] = v;
+        else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w);
+        else c[j] = _mm512_add_ps(v, _mm512_mul_ps(d, fi));
+    }
+    if (spec) {
+        for (int j = 0; j < 3; j++) {
+            const __m512 v = _mm512_set1_ps(r->v[4 + j]), d = _mm512_set1_ps(r->dv[4 + j]);
+            __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
+                      : persp ? _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w)
+                              : _mm512_add_ps(v, _mm512_mul_ps(d, fi));
+            c[j] = _mm512_add_ps(c[j], sj);
+        }
+    }
+    __m512i px = _mm512_or_si512(_mm512_slli_epi32(to_byte16(c[3]), 24), _mm512_slli_epi32(to_byte16(c[0]), 16));
+    px = _mm512_or_si512(px, _mm512_slli_epi32(to_byte16(c[1]), 8));
+    px = _mm512_or_si512(_mm512_or_si512(px, to_byte16(c[2])), _mm512_set1_epi32((int)amask));
+    _mm512_mask_storeu_epi32(cp, pass, px);
+    if (ztest)
+        _mm512_mask_storeu_epi32(dp, pass, _mm512_or_si512(_mm512_slli_epi32(zq, 8),
+                                                           _mm512_and_si512(old, _mm512_set1_epi32(0xff))));
+}
+
 static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri *t, uint32_t *cp,
                                            uint32_t *dp, int n, uint32_t amask, const int ztest,
                                            const int zfunc, const int flat, const int spec,
                                            const int persp)
 {
-    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
-    const int64_t z0 = r->Zr + r->dZ * (int64_t)r->i0;
-    __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(z0), _mm512_mullo_epi64(lane64, _mm512_set1_epi64(r->dZ)));
-    __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
-    const __m512i zstep = _mm512_set1_epi64(r->dZ * 16), zmax = _mm512_set1_epi64(r->zmax);
-    const __m512 iw = _mm512_set1_ps(r->iw), diw = _mm512_set1_ps(r->diw), one = _mm512_set1_ps(1.0f);
-    __m512 v[7], d[7];
-    for (int j = 0; j < 7; j++) {
-        int k = j < 4 ? j : j + 0;
-        v[j] = _mm512_set1_ps(flat ? t->flat[k] : r->v[k]);
-        d[j] = _mm512_set1_ps(r->dv[k]);
-    }
-    const __m512i am = _mm512_set1_epi32((int)amask), lowbyte = _mm512_set1_epi32(0xff);
     for (int i = 0; i < n; i += 16) {
         const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
-        __mmask16 pass = live;
-        __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
-        if (ztest) {
-            __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
-            __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
-            zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
-            old = _mm512_maskz_loadu_epi32(live, dp + i);
-            pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
-            zlo = _mm512_add_epi64(zlo, zstep);
-            zhi = _mm512_add_epi64(zhi, zstep);
+        shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, spec, persp);
+    }
+}
+
+/* Small triangles (bounding box within 16 x 16 pixels): per row, the coverage of 16 lanes
+ * from the three exact edge functions (32-bit: |E| < 2^25 inside such a box), then shade16.
+ * The edges are the clockwise triangle's, E = dx (Y - ay) - dy (X - ax), covered when
+ * E - bias >= 0 with bias 0 on top-left edges and 1 elsewhere, exactly as setup.c's walk. */
+static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *t, const int64_t X[3],
+                                         const int64_t Y[3], int row0, int row1, const int ztest,
+                                         const int zfunc, const int flat, const int spec)
+{
+    const struct d3d9emu_target *tg = &ctx->state.target;
+    const int col0 = t->col0, width = ctx->d.rx1 - col0;
+    const __mmask16 inside = width >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << width) - 1);
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m512i e[3], ex[3];
+    int32_t ey[3];
+    for (int k = 0; k < 3; k++) {
+        const int a = k, b = (k + 1) % 3;
+        const int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
+        const int top_left = dy < 0 || (dy == 0 && dx > 0);
+        const int64_t e0 = dx * ((int64_t)row0 * SUBPIX - Y[a]) - dy * ((int64_t)col0 * SUBPIX - X[a])
+                         - (top_left ? 0 : 1);
+        e[k] = _mm512_sub_epi32(_mm512_set1_epi32((int32_t)e0),
+                                _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)(dy * SUBPIX))));
+        ex[k] = _mm512_set1_epi32((int32_t)(dx * SUBPIX));
+        ey[k] = (int32_t)(dx * SUBPIX);
+    }
+    (void)ey;
+    const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
+    const int persp = t->persp && !flat;
+    struct tri walk = *t;     /* the row anchors advance as in setup.c's row loop */
+    for (int y = row0; y <= row1; y++) {
+        __mmask16 live = inside & _mm512_cmpge_epi32_mask(e[0], _mm512_setzero_si512()) &
+                         _mm512_cmpge_epi32_mask(e[1], _mm512_setzero_si512()) &
+                         _mm512_cmpge_epi32_mask(e[2], _mm512_setzero_si512());
+        if (live) {
+            struct row r;
+            row_setup(&walk, col0, spec ? 8 : 4, &r);
+            uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + col0;
+            uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + col0 : NULL;
+            ctx->stats.fast_spans++;
+            ctx->stats.fragments += (uint64_t)__builtin_popcount(live);
+            if (persp) shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, spec, 1);
+            else shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, spec, 0);
         }
-        if (pass) {
-            const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(i + r->i0)));
-            __m512 w = one;
-            if (persp && !flat) w = _mm512_div_ps(one, _mm512_add_ps(iw, _mm512_mul_ps(diw, fi)));
-            __m512 c[4];
-            for (int j = 0; j < 4; j++) {
-                if (flat) c[j] = v[j];
-                else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v[j], _mm512_mul_ps(d[j], fi)), w);
-                else c[j] = _mm512_add_ps(v[j], _mm512_mul_ps(d[j], fi));
-            }
-            if (spec) {
-                for (int j = 0; j < 3; j++) {
-                    __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
-                              : persp ? _mm512_mul_ps(_mm512_add_ps(_mm512_set1_ps(r->v[4 + j]),
-                                                                    _mm512_mul_ps(_mm512_set1_ps(r->dv[4 + j]), fi)), w)
-                                      : _mm512_add_ps(_mm512_set1_ps(r->v[4 + j]),
-                                                      _mm512_mul_ps(_mm512_set1_ps(r->dv[4 + j]), fi));
-                    c[j] = _mm512_add_ps(c[j], sj);
-                }
-            }
-            __m512i px = _mm512_or_si512(_mm512_slli_epi32(to_byte16(c[3]), 24), _mm512_slli_epi32(to_byte16(c[0]), 16));
-            px = _mm512_or_si512(px, _mm512_slli_epi32(to_byte16(c[1]), 8));
-            px = _mm512_or_si512(_mm512_or_si512(px, to_byte16(c[2])), am);
-            _mm512_mask_storeu_epi32(cp + i, pass, px);
-            if (ztest)
-                _mm512_mask_storeu_epi32(dp + i, pass, _mm512_or_si512(_mm512_slli_epi32(zq, 8),
-                                                                       _mm512_and_si512(old, lowbyte)));
-        }
+        for (int k = 0; k < 3; k++) e[k] = _mm512_add_epi32(e[k], ex[k]);
+        walk.rz += walk.dzdy;
+        walk.Z += walk.dZy;
+        walk.riw += walk.diwdy;
+        for (int j = 0; j < (spec ? 8 : 4); j++) walk.rv[j] += walk.dady[j];
     }
 }
 #endif
@@ -478,13 +529,26 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
 }
 
 
-/* The fast spans: [ztest ? zfunc : 0][flat][spec]. */
+/* The fast spans and small-triangle rasterizers: [ztest ? zfunc : 0][flat][spec]. */
+#if HAVE_AVX512
+#define SMALL_TRI(zt, zf, fl, sp)                                                                 \
+    static void small_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t,          \
+                                               const int64_t X[3], const int64_t Y[3], int r0, int r1) \
+    {                                                                                            \
+        small_tri_impl(ctx, t, X, Y, r0, r1, zt, zf, fl, sp);                                    \
+    }
+#define SMALL_PTR(name) name
+#else
+#define SMALL_TRI(zt, zf, fl, sp)
+#define SMALL_PTR(name) NULL
+#endif
 #define FAST_SPAN(zt, zf, fl, sp)                                                            \
     static void span_fast_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t, \
                                                    int y, int xl, int xr)                   \
     {                                                                                       \
         span_fast(ctx, t, y, xl, xr, zt, zf, fl, sp);                                       \
-    }
+    }                                                                                       \
+    SMALL_TRI(zt, zf, fl, sp)
 #define FAST_SPANS(zt, zf) FAST_SPAN(zt, zf, 0, 0) FAST_SPAN(zt, zf, 0, 1) \
                            FAST_SPAN(zt, zf, 1, 0) FAST_SPAN(zt, zf, 1, 1)
 FAST_SPANS(0, 0)
@@ -496,10 +560,17 @@ static const span_fn fast_spans[9][2][2] = {
     FAST_ROW(0, 0), FAST_ROW(1, 1), FAST_ROW(1, 2), FAST_ROW(1, 3), FAST_ROW(1, 4),
     FAST_ROW(1, 5), FAST_ROW(1, 6), FAST_ROW(1, 7), FAST_ROW(1, 8),
 };
+#define SMALL_ROW(zt, zf) {{SMALL_PTR(small_##zt##_##zf##_0_0), SMALL_PTR(small_##zt##_##zf##_0_1)}, \
+                           {SMALL_PTR(small_##zt##_##zf##_1_0), SMALL_PTR(small_##zt##_##zf##_1_1)}}
+static const small_fn small_tris[9][2][2] = {
+    SMALL_ROW(0, 0), SMALL_ROW(1, 1), SMALL_ROW(1, 2), SMALL_ROW(1, 3), SMALL_ROW(1, 4),
+    SMALL_ROW(1, 5), SMALL_ROW(1, 6), SMALL_ROW(1, 7), SMALL_ROW(1, 8),
+};
 
 span_fn choose_span(struct context *ctx)
 {
     const struct frag_state *fs = &ctx->d.fs;
+    ctx->small = NULL;
     if (ctx->state.options & D3D9EMU_OPT_FORCE_GENERIC || ctx->d.phong) return span_generic;
     if (fs->alphatest || fs->blend || fs->writemask != 0xf) return span_generic;
     if (ctx->state.target.color_format != D3DFMT_A8R8G8B8 && ctx->state.target.color_format != D3DFMT_X8R8G8B8)
@@ -510,6 +581,7 @@ span_fn choose_span(struct context *ctx)
             return span_generic;
         z = fs->zfunc;
     }
+    ctx->small = small_tris[z][fs->flat != 0][fs->specular != 0];
     return fast_spans[z][fs->flat != 0][fs->specular != 0];
 }
 

@@ -157,6 +157,10 @@ struct tri {
 
 struct context;
 typedef void (*span_fn)(struct context *ctx, const struct tri *t, int y, int xl, int xr);
+/* Rasterize a whole triangle whose unclipped bounding box is within 16 x 16 pixels; X, Y are
+ * its snapped vertices in clockwise order. */
+typedef void (*small_fn)(struct context *ctx, const struct tri *t, const int64_t X[3],
+                         const int64_t Y[3], int row0, int row1);
 
 struct context {
     struct d3d9emu_state state;
@@ -164,6 +168,7 @@ struct context {
     struct d3d9emu_error error;
     struct derived d;
     span_fn span;
+    small_fn small;               /* NULL when no small-triangle path applies */
     /* scratch, grown on demand */
     struct pvert *pv;
     float *vary;
@@ -262,6 +267,13 @@ static inline uint32_t clip_code(const struct derived *d, const double c[4])
 
 /* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. Written as comparisons
  * (not fminf/fmaxf, which become library calls without -ffinite-math-only) so it vectorises. */
+/* floor(v / SUBPIX) for a fixed-point coordinate: an arithmetic shift (gcc and clang shift
+ * negative values arithmetically). */
+static inline int64_t floor_px(int64_t v)
+{
+    return v >> D3D9EMU_SUBPIXEL_BITS;
+}
+
 static inline float sat(float x)
 {
     x = x > 0.0f ? x : 0.0f;

@@ -37,12 +37,12 @@ static void raster_line(struct context *ctx, const struct pvert *a, const struct
     int64_t dM = M1 - M0, dm = xmajor ? DY : DX;
     int64_t first, last, step;
     if (dM > 0) {
-        first = floordiv64(M0 - HALF_SUBPIX, SUBPIX) + 1;
-        last = floordiv64(M1 - HALF_SUBPIX, SUBPIX) + (d->last_pixel ? 1 : 0);
+        first = floor_px(M0 - HALF_SUBPIX) + 1;
+        last = floor_px(M1 - HALF_SUBPIX) + (d->last_pixel ? 1 : 0);
         step = 1;
     } else {
-        first = -floordiv64(-(M0 + HALF_SUBPIX), SUBPIX) - 1;   /* ceil(...) - 1 */
-        last = -floordiv64(-(M1 + HALF_SUBPIX), SUBPIX) - (d->last_pixel ? 1 : 0);
+        first = -floor_px(-(M0 + HALF_SUBPIX)) - 1;   /* ceil(...) - 1 */
+        last = -floor_px(-(M1 + HALF_SUBPIX)) - (d->last_pixel ? 1 : 0);
         step = -1;
     }
     /* the rows/columns to visit stay within the raster rectangle */
@@ -123,8 +123,8 @@ void draw_point(struct context *ctx, const struct pvert *p, const float *var)
     if (!(size > 0.0f) || !screen_ok(p->sx, p->sy)) return;
     int64_t half = (int64_t)floor((double)size * HALF_SUBPIX + 0.5);
     int64_t X = snap(p->sx), Y = snap(p->sy);
-    int64_t i0 = -floordiv64(-(X - half), SUBPIX), i1 = -floordiv64(-(X + half), SUBPIX) - 1;
-    int64_t j0 = -floordiv64(-(Y - half), SUBPIX), j1 = -floordiv64(-(Y + half), SUBPIX) - 1;
+    int64_t i0 = -floor_px(-(X - half)), i1 = -floor_px(-(X + half)) - 1;
+    int64_t j0 = -floor_px(-(Y - half)), j1 = -floor_px(-(Y + half)) - 1;
     if (i0 < d->rx0) i0 = d->rx0;
     if (j0 < d->ry0) j0 = d->ry0;
     if (i1 > d->rx1 - 1) i1 = d->rx1 - 1;

@@ -85,10 +85,10 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
 
     int64_t ymin = min64(Y[0], min64(Y[1], Y[2])), ymax = max64(Y[0], max64(Y[1], Y[2]));
     int64_t xmin = min64(X[0], min64(X[1], X[2])), xmax = max64(X[0], max64(X[1], X[2]));
-    int64_t row0 = max64(floordiv64(ymin + SUBPIX - 1, SUBPIX), d->ry0);
-    int64_t row1 = min64(floordiv64(ymax, SUBPIX), d->ry1 - 1);
-    int64_t col0 = max64(floordiv64(xmin + SUBPIX - 1, SUBPIX), d->rx0);
-    int64_t col1 = min64(floordiv64(xmax, SUBPIX), d->rx1 - 1);
+    int64_t row0 = max64(floor_px(ymin + SUBPIX - 1), d->ry0);
+    int64_t row1 = min64(floor_px(ymax), d->ry1 - 1);
+    int64_t col0 = max64(floor_px(xmin + SUBPIX - 1), d->rx0);
+    int64_t col1 = min64(floor_px(xmax), d->rx1 - 1);
     if (row0 > row1 || col0 > col1) return;
 
     struct tri t;
@@ -115,12 +115,14 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
         A = (double)(a0) + DX * rx + DY * ry;                          \
     } while (0)
     PLANE(p0->sz, p1->sz, p2->sz, t.rz, t.dzdx, t.dzdy);
-    /* Unorm depth walks in exact 64-bit fixed point when the numbers fit (they do but for
-     * degenerate slivers), so long rows and tall triangles accumulate no rounding. */
+    /* Unorm depth walks in exact 64-bit fixed point when the numbers fit, so long rows and
+     * tall triangles accumulate no rounding: walk indices stay below 2^15 (the guard band),
+     * so |Z| < 2^60 and slopes below 2^46 (a quarter of the depth range per pixel, only ever
+     * exceeded by slivers, which take the double path) keep every sum below 2^63. */
     const struct frag_state *fs = &d->fs;
     const double unit = fs->zscale * (double)(1ll << Z_FRAC);
     const double zr = t.rz * unit, zx = t.dzdx * unit, zy = t.dzdy * unit;
-    t.zint = fs->dclass != DEPTH_32F && fabs(zr) < 0x1p60 && fabs(zx) < 0x1p40 && fabs(zy) < 0x1p40;
+    t.zint = fs->dclass != DEPTH_32F && fabs(zr) < 0x1p60 && fabs(zx) < 0x1p46 && fabs(zy) < 0x1p46;
     t.Z = t.dZx = t.dZy = 0;
     t.zmax = (int64_t)fs->zscale;
     if (t.zint) {
@@ -146,6 +148,12 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     if (d->fs.flat) memcpy(t.flat, provoking, (size_t)(nv < 8 ? nv : 8) * sizeof(float));
 
     ctx->stats.triangles_rasterized++;
+    if (ctx->small && t.zint && xmax - xmin < 16 * SUBPIX && ymax - ymin < 16 * SUBPIX) {
+        const int64_t cx[3] = {X[order[0]], X[order[1]], X[order[2]]};
+        const int64_t cy[3] = {Y[order[0]], Y[order[1]], Y[order[2]]};
+        ctx->small(ctx, &t, cx, cy, (int)row0, (int)row1);
+        return;
+    }
     span_fn span = ctx->span;
     for (int64_t y = row0; y <= row1; y++) {
         int64_t xl = col0, xr = col1;

@@ -187,22 +187,34 @@ void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uin
     if (decl->pretransformed) {
         /* XYZRHW: x, y are screen pixels, z is depth, rhw = 1/w (0 read as 1, as Wine and
          * DXVK do, spec digest §6.5). Clip coordinates are rebuilt only for clipping. */
+        const double sx = 2.0 / d->vw, sy = 2.0 / d->vh, gb = D3D9EMU_GUARD_BAND;
+        const double zscale = (double)d->maxz - (double)d->minz;
         for (uint32_t i = 0; i < n; i++) {
             const float *q = in->pos[i];
+            struct pvert *o = &pv[i];
             double rhw = q[3] == 0.0f ? 1.0 : (double)q[3];
             double cw = 1.0 / rhw;
-            struct pvert *o = &pv[i];
-            o->clip[0] = (((double)q[0] - d->vx) * 2.0 / d->vw - 1.0) * cw;
-            o->clip[1] = (1.0 - ((double)q[1] - d->vy) * 2.0 / d->vh) * cw;
+            o->clip[0] = (((double)q[0] - d->vx) * sx - 1.0) * cw;
+            o->clip[1] = (1.0 - ((double)q[1] - d->vy) * sy) * cw;
             o->clip[2] = (double)q[2] * cw;
             o->clip[3] = cw;
-            o->code = clip_code(d, o->clip);
-            if (!isfinite(q[0]) || !isfinite(q[1]) || !isfinite(q[2]) || !isfinite(q[3]))
-                o->code = CLIP_INVALID;
             o->sx = q[0];
             o->sy = q[1];
-            o->sz = (float)((double)d->minz + (double)q[2] * ((double)d->maxz - (double)d->minz));
+            o->sz = (float)((double)d->minz + (double)q[2] * zscale);
             o->rhw = (float)rhw;
+            /* the clip planes tested on the screen values directly (exact, no divisions) */
+            uint32_t code = 0;
+            if (!(rhw > 0.0)) code |= CLIP_W;
+            if (q[2] < 0.0f) code |= CLIP_NEAR;
+            if (q[2] > 1.0f) code |= CLIP_FAR;
+            if (q[0] < -gb) code |= CLIP_LEFT;
+            if (q[0] > gb) code |= CLIP_RIGHT;
+            if (q[1] > gb) code |= CLIP_BOTTOM;
+            if (q[1] < -gb) code |= CLIP_TOP;
+            if (!isfinite(q[0]) || !isfinite(q[1]) || !isfinite(q[2]) || !isfinite(q[3]) ||
+                !isfinite(cw))
+                code = CLIP_INVALID;
+            o->code = code;
         }
     } else {
         const double (*m)[4] = d->wvp;
