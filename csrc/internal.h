@@ -167,6 +167,10 @@ struct context {
     struct d3d9emu_stats stats;
     struct d3d9emu_error error;
     struct derived d;
+    /* what d was derived from (derive_state recomputes only what changed) */
+    struct d3d9emu_state last;
+    const struct d3d9emu_vdecl *last_decl;
+    int cached, lighting_fresh;
     span_fn span;
     small_fn small;               /* NULL when no small-triangle path applies */
     /* scratch, grown on demand */

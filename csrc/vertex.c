@@ -110,70 +110,93 @@ static void derive_fragment_state(struct context *ctx)
     fs->specular = rs[D3DRS_SPECULARENABLE] != 0;
 }
 
+/* The per-draw derived state. Each part is recomputed only when the state it is made from
+ * changed since the last draw (compared against a copy), so a run of draws that change only
+ * the world matrix - the textbook loop - costs a few comparisons plus the matrix products. */
 void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl)
 {
-    const struct d3d9emu_state *s = &ctx->state;
+    const struct d3d9emu_state *s = &ctx->state, *o = &ctx->last;
     struct derived *d = &ctx->d;
-    double w[4][4], v[4][4], p[4][4], wv[4][4];
+    const int all = !ctx->cached;
+    const int matrices = all || memcmp(&s->world, &o->world, 3 * sizeof(D3DMATRIX)) != 0;
+    const int view = all || memcmp(&s->view, &o->view, sizeof(D3DMATRIX)) != 0;
+    const int rs = all || memcmp(s->rs, o->rs, sizeof(s->rs)) != 0 || s->options != o->options;
+    const int frame = all || memcmp(&s->viewport, &o->viewport, sizeof(s->viewport)) != 0 ||
+                      memcmp(&s->scissor, &o->scissor, sizeof(s->scissor)) != 0 ||
+                      memcmp(&s->target, &o->target, sizeof(s->target)) != 0;
+    const int lights = all || memcmp(&s->material, &o->material, sizeof(s->material)) != 0 ||
+                       s->num_lights != o->num_lights ||
+                       memcmp(s->lights, o->lights, s->num_lights * sizeof(D3DLIGHT9)) != 0;
 
-    mat_to_d(w, &s->world);
-    mat_to_d(v, &s->view);
-    mat_to_d(p, &s->projection);
-    mat_mul_d(wv, w, v);
-    mat_mul_d(d->wvp, wv, p);
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) d->wv[i][j] = (float)wv[i][j];
-    normal_matrix(d->normal_matrix, wv);
-
-    const D3DVIEWPORT9 *vp = &s->viewport;
-    d->vx = vp->X;
-    d->vy = vp->Y;
-    d->vw = vp->Width;
-    d->vh = vp->Height;
-    d->minz = vp->MinZ;
-    d->maxz = vp->MaxZ;
-    /* Guard band: screen coordinates within +-D3D9EMU_GUARD_BAND pixels, in NDC. */
-    double gb = D3D9EMU_GUARD_BAND;
-    d->gb_xlo = (-gb - d->vx) * 2.0 / d->vw - 1.0;
-    d->gb_xhi = (gb - d->vx) * 2.0 / d->vw - 1.0;
-    d->gb_ylo = 1.0 - (gb - d->vy) * 2.0 / d->vh;
-    d->gb_yhi = 1.0 - (-gb - d->vy) * 2.0 / d->vh;
-
-    /* Raster rectangle: viewport, clipped to the target (and the scissor rectangle). */
-    int x0 = (int)vp->X, y0 = (int)vp->Y;
-    int x1 = (int)(vp->X + vp->Width), y1 = (int)(vp->Y + vp->Height);
-    if (x1 > (int)s->target.width) x1 = (int)s->target.width;
-    if (y1 > (int)s->target.height) y1 = (int)s->target.height;
-    if (s->rs[D3DRS_SCISSORTESTENABLE]) {
-        if (s->scissor.left > x0) x0 = s->scissor.left;
-        if (s->scissor.top > y0) y0 = s->scissor.top;
-        if (s->scissor.right < x1) x1 = s->scissor.right;
-        if (s->scissor.bottom < y1) y1 = s->scissor.bottom;
+    if (matrices) {
+        double w[4][4], v[4][4], p[4][4], wv[4][4];
+        mat_to_d(w, &s->world);
+        mat_to_d(v, &s->view);
+        mat_to_d(p, &s->projection);
+        mat_mul_d(wv, w, v);
+        mat_mul_d(d->wvp, wv, p);
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) d->wv[i][j] = (float)wv[i][j];
+        normal_matrix(d->normal_matrix, wv);
     }
-    d->rx0 = x0; d->ry0 = y0; d->rx1 = x1; d->ry1 = y1;
 
-    derive_fragment_state(ctx);
+    if (frame || rs) {
+        const D3DVIEWPORT9 *vp = &s->viewport;
+        d->vx = vp->X;
+        d->vy = vp->Y;
+        d->vw = vp->Width;
+        d->vh = vp->Height;
+        d->minz = vp->MinZ;
+        d->maxz = vp->MaxZ;
+        /* Guard band: screen coordinates within +-D3D9EMU_GUARD_BAND pixels, in NDC. */
+        double gb = D3D9EMU_GUARD_BAND;
+        d->gb_xlo = (-gb - d->vx) * 2.0 / d->vw - 1.0;
+        d->gb_xhi = (gb - d->vx) * 2.0 / d->vw - 1.0;
+        d->gb_ylo = 1.0 - (gb - d->vy) * 2.0 / d->vh;
+        d->gb_yhi = 1.0 - (-gb - d->vy) * 2.0 / d->vh;
+
+        /* Raster rectangle: viewport, clipped to the target (and the scissor rectangle). */
+        int x0 = (int)vp->X, y0 = (int)vp->Y;
+        int x1 = (int)(vp->X + vp->Width), y1 = (int)(vp->Y + vp->Height);
+        if (x1 > (int)s->target.width) x1 = (int)s->target.width;
+        if (y1 > (int)s->target.height) y1 = (int)s->target.height;
+        if (s->rs[D3DRS_SCISSORTESTENABLE]) {
+            if (s->scissor.left > x0) x0 = s->scissor.left;
+            if (s->scissor.top > y0) y0 = s->scissor.top;
+            if (s->scissor.right < x1) x1 = s->scissor.right;
+            if (s->scissor.bottom < y1) y1 = s->scissor.bottom;
+        }
+        d->rx0 = x0; d->ry0 = y0; d->rx1 = x1; d->ry1 = y1;
+        derive_fragment_state(ctx);
+        d->cull = (int)s->rs[D3DRS_CULLMODE];
+        d->fill = (int)s->rs[D3DRS_FILLMODE];
+        d->last_pixel = s->rs[D3DRS_LASTPIXEL] != 0;
+        d->point_size = state_float(s, D3DRS_POINTSIZE);
+        d->point_min = state_float(s, D3DRS_POINTSIZE_MIN);
+        d->point_max = state_float(s, D3DRS_POINTSIZE_MAX);
+    }
+
     d->lit = s->rs[D3DRS_LIGHTING] != 0 && !decl->pretransformed;
     d->nv = d->fs.specular ? 8 : 4;
     /* D3DSHADE_PHONG lights per pixel (a d3d9emu extension; D3D9 drivers treat it as
      * Gouraud, spec §2.3, which is what it does here when lighting is off). */
     d->phong = d->lit && s->rs[D3DRS_SHADEMODE] == D3DSHADE_PHONG;
     d->phong_c0 = d->phong_c1 = -1;
-    if (d->lit) lighting_prepare(ctx, decl);
+    if (view || lights || rs || decl != ctx->last_decl) ctx->lighting_fresh = 0;
+    if (d->lit && !ctx->lighting_fresh) {
+        lighting_prepare(ctx, decl);
+        ctx->lighting_fresh = 1;
+    }
     if (d->phong) {
         int nv = PHONG_COLORS;
         if (d->lighting.uses_color[0]) { d->phong_c0 = nv; nv += 4; }
         if (d->lighting.uses_color[1]) { d->phong_c1 = nv; nv += 4; }
         d->nv = nv;
-        d->fs.flat = 0;
     }
-    d->cull = (int)s->rs[D3DRS_CULLMODE];
-    d->fill = (int)s->rs[D3DRS_FILLMODE];
-    d->last_pixel = s->rs[D3DRS_LASTPIXEL] != 0;
-    d->point_size = state_float(s, D3DRS_POINTSIZE);
-    d->point_min = state_float(s, D3DRS_POINTSIZE_MIN);
-    d->point_max = state_float(s, D3DRS_POINTSIZE_MAX);
     ctx->span = choose_span(ctx);
+    memcpy(&ctx->last, s, sizeof(*s));
+    ctx->last_decl = decl;
+    ctx->cached = 1;
 }
 
 void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n)

@@ -83,6 +83,9 @@ class _Buffer(Unknown):
     def _default_view(self):
         return None
 
+    def _destroy(self):
+        self._device._resource_released(self)
+
     def GetDevice(self):
         self._check_alive()
         self._device.AddRef()

@@ -110,6 +110,8 @@ class IDirect3DDevice9(Unknown):
         self._stats = lib.d3d9emu_context_stats(self._ctx)
         self._err = lib.d3d9emu_context_error(self._ctx)
         self._desc = ffi.new("struct d3d9emu_draw *")
+        self._material_slot = ffi.addressof(self._state, "material")
+        self._limit_cache = None
         self._matrix_slots = {lib.D3DTS_WORLD: ffi.addressof(self._state, "world"),
                               lib.D3DTS_VIEW: ffi.addressof(self._state, "view"),
                               lib.D3DTS_PROJECTION: ffi.addressof(self._state, "projection")}
@@ -167,6 +169,7 @@ class IDirect3DDevice9(Unknown):
         self._bind_render_target(rt)
         self._bind_depth(self._auto_depth)
         self._streams = [None] * lib.D3D9EMU_MAX_STREAMS
+        self._limit_cache = None
         for i in range(lib.D3D9EMU_MAX_STREAMS):
             self._desc.streams[i].data = ffi.NULL
         self._indices = None
@@ -584,7 +587,7 @@ class IDirect3DDevice9(Unknown):
         self._check_alive()
         if not isinstance(pMaterial, D3DMATERIAL9):
             raise invalid_call("SetMaterial needs a D3DMATERIAL9 (NULL is invalid)")
-        ffi.memmove(ffi.addressof(self._state, "material"), pMaterial, 68)
+        ffi.memmove(self._material_slot, pMaterial, 68)
         return D3D_OK
 
     def GetMaterial(self):
@@ -685,6 +688,7 @@ class IDirect3DDevice9(Unknown):
         return D3D_OK
 
     def _set_decl(self, decl, fvf):
+        self._limit_cache = None
         self._decl = decl
         self._fvf = fvf
         self._desc.decl = decl._c if decl is not None else ffi.NULL
@@ -719,6 +723,7 @@ class IDirect3DDevice9(Unknown):
         if not 0 <= StreamNumber < lib.D3D9EMU_MAX_STREAMS:
             raise invalid_call("stream %r: streams are 0..15" % (StreamNumber,))
         s = self._desc.streams[StreamNumber]
+        self._limit_cache = None
         if pStreamData is None:
             self._streams[StreamNumber] = None
             s.data = ffi.NULL
@@ -775,7 +780,11 @@ class IDirect3DDevice9(Unknown):
         return ab[0] * PrimitiveCount + ab[1]
 
     def _vertex_limit(self):
-        """Vertices every stream the declaration reads can supply, after the draw-time checks."""
+        """Vertices every stream the declaration reads can supply, after the draw-time checks.
+        Cached until a binding changes or a bound resource is released."""
+        limit = self._limit_cache
+        if limit is not None:
+            return limit
         decl = self._decl
         if decl is None:
             raise invalid_call("draw with no vertex declaration or FVF set (SetVertexDeclaration or SetFVF)")
@@ -797,7 +806,12 @@ class IDirect3DDevice9(Unknown):
                 return 0
             if stride:
                 limit = min(limit, (avail - end) // stride + 1)
+        self._limit_cache = limit
         return limit
+
+    def _resource_released(self, res):
+        """A resource reached a count of zero: forget cached facts that depended on it."""
+        self._limit_cache = None
 
     def _submit(self):
         d = self._desc
@@ -877,6 +891,7 @@ class IDirect3DDevice9(Unknown):
         buf = _user_buffer(data)
         user = _UserStream(buf)
         s = self._desc.streams[0]
+        self._limit_cache = None
         self._streams[0] = (user, 0, int(stride))
         s.data = user._cptr
         s.stride = stride
@@ -885,6 +900,7 @@ class IDirect3DDevice9(Unknown):
             return draw()
         finally:
             self._streams[0] = None
+            self._limit_cache = None
             s.data = ffi.NULL
 
     def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData, VertexStreamZeroStride):

@@ -197,6 +197,9 @@ class IDirect3DVertexDeclaration9(Unknown):
         self.has_normal = c.normal >= 0
         self.has_color = (c.color[0] >= 0, c.color[1] >= 0)
 
+    def _destroy(self):
+        self._device._resource_released(self)
+
     def GetDeclaration(self):
         """The elements, ending with D3DDECL_END() (C: GetDeclaration(pElements, pNumElements))."""
         self._check_alive()

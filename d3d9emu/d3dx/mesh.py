@@ -54,6 +54,7 @@ class ID3DXMesh(Unknown):
         self._ib = device.CreateIndexBuffer(self._num_faces * 3 * (4 if wide else 2), 0, fmt,
                                             _pool(options, False))
         self._attributes = np.zeros(self._num_faces, np.uint32)
+        self._stream0 = (self._vb, 0, self._stride)
         self._subsets = None       # attribute id -> [(first face, face count, min vertex, vertex count)]
 
     # -------------------------------------------------------------- queries
@@ -147,9 +148,13 @@ class ID3DXMesh(Unknown):
         stay bound afterwards, as in D3DX."""
         self._check_alive()
         dev = self._device
-        dev.SetVertexDeclaration(self._decl)
-        dev.SetStreamSource(0, self._vb, 0, self._stride)
-        dev.SetIndices(self._ib)
+        # bind only what is not bound already (the common case when drawing one mesh often)
+        if dev._decl is not self._decl:
+            dev.SetVertexDeclaration(self._decl)
+        if dev._streams[0] != self._stream0:
+            dev.SetStreamSource(0, self._vb, 0, self._stride)
+        if dev._indices is not self._ib:
+            dev.SetIndices(self._ib)
         for first, count, lo, n in self._subset_runs(AttribId):
             dev.DrawIndexedPrimitive(lib.D3DPT_TRIANGLELIST, 0, lo, n, first * 3, count)
         return lib.D3D_OK
