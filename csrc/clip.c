@@ -99,7 +99,7 @@ static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
     const float *var[3] = {ctx->vary + (size_t)i0 * nv, ctx->vary + (size_t)i1 * nv,
                            ctx->vary + (size_t)i2 * nv};
     uint32_t c0 = v[0]->code, c1 = v[1]->code, c2 = v[2]->code;
-    ctx->stats.triangles++;
+    if (ctx->tid == 0) ctx->stats.triangles++;
     if ((c0 | c1 | c2) & CLIP_INVALID) return;
     if (c0 & c1 & c2) return;                    /* all outside one plane */
     const float *provoking = var[0];
@@ -113,7 +113,7 @@ static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
         return;
     }
 
-    ctx->stats.triangles_clipped++;
+    if (ctx->tid == 0) ctx->stats.triangles_clipped++;
     struct cvert poly[CLIP_PLANES + 4], scratch[CLIP_PLANES + 4];
     for (int i = 0; i < 3; i++) {
         poly[i].p = *v[i];

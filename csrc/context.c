@@ -5,6 +5,7 @@
 struct d3d9emu_context *d3d9emu_context_new(void)
 {
     struct context *ctx = calloc(1, sizeof(*ctx));
+    if (ctx) ctx->nthreads = 1;
     return (struct d3d9emu_context *)ctx;
 }
 
@@ -12,6 +13,8 @@ void d3d9emu_context_free(struct d3d9emu_context *c)
 {
     struct context *ctx = (struct context *)c;
     if (!ctx) return;
+    pool_free(ctx->pool);
+    free(ctx->worker);
     free(ctx->pv);
     free(ctx->vary);
     free(ctx->in_block);

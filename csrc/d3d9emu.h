@@ -52,6 +52,7 @@ struct d3d9emu_state {
     D3DLIGHT9 lights[8];
     struct d3d9emu_target target;
     uint32_t options;
+    uint32_t threads;          /* 1: one thread; 2: two; 0: two where the machine has them */
 };
 
 /* A vertex declaration, classified once at creation: for each input the fixed-function
@@ -105,6 +106,7 @@ struct d3d9emu_stats {
     uint64_t fragments;        /* pixels that reached the depth test */
     uint64_t fast_spans;
     uint64_t generic_spans;
+    uint64_t threaded_draws;   /* draws shared with the worker thread */
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */

@@ -4,6 +4,7 @@
  * before any vertex is fetched (nothing outside a stream is ever read), and the range of
  * vertex numbers it names is the run of vertices that fetch and the vertex stage process.
  */
+#include <stdlib.h>
 #include "internal.h"
 
 static uint64_t vertices_for(uint32_t type, uint64_t count)
@@ -68,16 +69,128 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
 }
 
 /* Primitives per chunk of a large non-indexed draw: its transformed vertices stay in cache
- * between the vertex stage and assembly. */
+ * between the vertex stage and assembly. Threaded draws use larger chunks (fewer barriers). */
 #define CHUNK_PRIMITIVES 1024
+#define THREADED_CHUNK_PRIMITIVES 8192
+/* A draw is worth the second thread with this many vertices, or with fewer covering this
+ * many pixels of bounding box (e.g. a full-screen quad). */
+#define THREAD_MIN_VERTICES 4096
+#define THREAD_MIN_AREA 65536.0
 
-static void run_vertices_and_primitives(struct context *ctx, const struct d3d9emu_draw *draw,
-                                        uint32_t first, uint32_t n)
+/* One run of vertices [first, first + n) and its primitives. With two threads each transforms
+ * half of the vertices (split), they meet, both assemble everything and rasterize their rows,
+ * and meet again before the vertex buffers are reused. */
+static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
+                      int split)
 {
-    fetch_inputs(ctx, draw, first, n);
-    process_vertices(ctx, draw->decl, n);
+    uint32_t k0 = 0, k1 = n;
+    if (split) {
+        uint32_t mid = n / 2;
+        k0 = ctx->tid == 0 ? 0 : mid;
+        k1 = ctx->tid == 0 ? mid : n;
+    }
+    if (!split || ctx->nthreads == 2) {
+        fetch_inputs(ctx, draw, first, k0, k1);
+        process_vertices(ctx, draw->decl, k0, k1);
+    }
+    if (ctx->nthreads == 2 && split) pool_barrier(ctx->pool);
     draw_primitives(ctx, draw, first);
-    ctx->stats.vertices += n;
+    if (ctx->nthreads == 2) pool_barrier(ctx->pool);
+    if (ctx->tid == 0) ctx->stats.vertices += n;
+}
+
+/* The chunks of a draw (one chunk for indexed draws, fans and small draws). */
+static void run_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
+                     int split)
+{
+    const uint32_t type = draw->primitive_type;
+    const uint32_t chunk = ctx->nthreads == 2 ? THREADED_CHUNK_PRIMITIVES : CHUNK_PRIMITIVES;
+    if (draw->index_size == 0 && draw->primitive_count > chunk && type != D3DPT_TRIANGLEFAN) {
+        /* Lists split anywhere; strips at even primitives, which keeps the winding parity. */
+        const uint32_t per = (uint32_t)vertices_for(type, 1) - (type == D3DPT_TRIANGLESTRIP ? 2
+                             : type == D3DPT_LINESTRIP ? 1 : 0);
+        struct d3d9emu_draw sub = *draw;
+        for (uint32_t k = 0; k < draw->primitive_count; k += chunk) {
+            sub.primitive_count = draw->primitive_count - k < chunk ? draw->primitive_count - k : chunk;
+            sub.first_vertex = draw->first_vertex + k * per;
+            run_chunk(ctx, &sub, sub.first_vertex, (uint32_t)vertices_for(type, sub.primitive_count), split);
+        }
+    } else {
+        run_chunk(ctx, draw, first, n, split);
+    }
+}
+
+struct thread_job {
+    struct context *ctx;           /* the worker's copy */
+    const struct d3d9emu_draw *draw;
+    uint32_t first, n;
+    int split, vertices_done;
+};
+
+static void worker_draw(void *arg)
+{
+    struct thread_job *job = arg;
+    if (job->vertices_done) {
+        draw_primitives(job->ctx, job->draw, job->first);
+        return;
+    }
+    run_draw(job->ctx, job->draw, job->first, job->n, job->split);
+}
+
+static int want_threads(const struct context *ctx)
+{
+    uint32_t t = ctx->state.threads;
+    if (t == 1) return 0;
+    return t >= 2 || cpu_count() >= 2;
+}
+
+/* Bounding-box area of the transformed vertices inside the clip volume. */
+static double screen_area(const struct context *ctx, uint32_t n)
+{
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (uint32_t i = 0; i < n; i++) {
+        const struct pvert *p = &ctx->pv[i];
+        if (p->code) continue;
+        if (p->sx < x0) x0 = p->sx;
+        if (p->sx > x1) x1 = p->sx;
+        if (p->sy < y0) y0 = p->sy;
+        if (p->sy > y1) y1 = p->sy;
+    }
+    return x1 > x0 && y1 > y0 ? (x1 - x0) * (y1 - y0) : 0.0;
+}
+
+/* Start the worker on a copy of the context (tid 1); the caller continues as tid 0. */
+static int start_worker(struct context *ctx, struct thread_job *job)
+{
+    if (!ctx->pool) ctx->pool = pool_new();
+    if (!ctx->worker) ctx->worker = malloc(sizeof(*ctx->worker));
+    if (!ctx->pool || !ctx->worker) return 0;
+    memcpy(ctx->worker, ctx, sizeof(*ctx));
+    ctx->worker->tid = 1;
+    ctx->worker->nthreads = 2;
+    memset(&ctx->worker->stats, 0, sizeof(ctx->worker->stats));
+    ctx->tid = 0;
+    ctx->nthreads = 2;
+    job->ctx = ctx->worker;
+    pool_post(ctx->pool, worker_draw, job);
+    ctx->stats.threaded_draws++;
+    return 1;
+}
+
+static void join_worker(struct context *ctx)
+{
+    pool_wait(ctx->pool);
+    const struct d3d9emu_stats *w = &ctx->worker->stats;
+    struct d3d9emu_stats *s = &ctx->stats;
+    s->triangles += w->triangles;
+    s->triangles_clipped += w->triangles_clipped;
+    s->triangles_rasterized += w->triangles_rasterized;
+    s->fragments += w->fragments;
+    s->fast_spans += w->fast_spans;
+    s->generic_spans += w->generic_spans;
+    s->vertices += w->vertices;
+    ctx->nthreads = 1;
+    ctx->tid = 0;
 }
 
 HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
@@ -89,23 +202,32 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     HRESULT hr = begin_draw(ctx, draw, &first, &n);
     if (hr != D3D_OK) return hr;
     derive_state(ctx, draw->decl);
-    const uint32_t type = draw->primitive_type;
-    if (draw->index_size == 0 && draw->primitive_count > CHUNK_PRIMITIVES && type != D3DPT_TRIANGLEFAN) {
-        /* Lists split anywhere; strips at even primitives, which keeps the winding parity. */
-        const uint32_t per = (uint32_t)vertices_for(type, 1) - (type == D3DPT_TRIANGLESTRIP ? 2
-                             : type == D3DPT_LINESTRIP ? 1 : 0);
-        struct d3d9emu_draw sub = *draw;
-        for (uint32_t k = 0; k < draw->primitive_count; k += CHUNK_PRIMITIVES) {
-            sub.primitive_count = draw->primitive_count - k < CHUNK_PRIMITIVES ? draw->primitive_count - k
-                                                                             : CHUNK_PRIMITIVES;
-            sub.first_vertex = draw->first_vertex + k * per;
-            run_vertices_and_primitives(ctx, &sub, sub.first_vertex,
-                                        (uint32_t)vertices_for(type, sub.primitive_count));
-        }
-    } else {
-        run_vertices_and_primitives(ctx, draw, first, n);
-    }
     ctx->stats.draws++;
+    const int threads = want_threads(ctx);
+    uint64_t total = vertices_for(draw->primitive_type, draw->primitive_count);
+    struct thread_job job = {NULL, draw, first, n, 1, 0};
+    if (threads && total >= THREAD_MIN_VERTICES && start_worker(ctx, &job)) {
+        run_draw(ctx, draw, first, n, 1);
+        join_worker(ctx);
+        return D3D_OK;
+    }
+    if (threads && n < THREAD_MIN_VERTICES && (draw->index_size != 0 || draw->primitive_count <= CHUNK_PRIMITIVES)) {
+        /* few vertices: transform them here, then share the rasterization if it is large */
+        fetch_inputs(ctx, draw, first, 0, n);
+        process_vertices(ctx, draw->decl, 0, n);
+        ctx->stats.vertices += n;
+        if (screen_area(ctx, n) >= THREAD_MIN_AREA) {
+            job.vertices_done = 1;
+            if (start_worker(ctx, &job)) {
+                draw_primitives(ctx, draw, first);
+                join_worker(ctx);
+                return D3D_OK;
+            }
+        }
+        draw_primitives(ctx, draw, first);
+        return D3D_OK;
+    }
+    run_draw(ctx, draw, first, n, 0);
     return D3D_OK;
 }
 
@@ -123,8 +245,8 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     if (hr != D3D_OK) return hr;
     derive_state(ctx, d.decl);
     ctx->d.nv = 8;                 /* always report the specular colour */
-    fetch_inputs(ctx, &d, first, n);
-    process_vertices(ctx, d.decl, n);
+    fetch_inputs(ctx, &d, first, 0, n);
+    process_vertices(ctx, d.decl, 0, n);
     for (uint32_t i = 0; i < n; i++) {
         struct pvert *p = &ctx->pv[i];
         if (!d.decl->pretransformed && p->code != 0 && p->clip[3] != 0.0) project_vertex(&ctx->d, p);

@@ -115,22 +115,25 @@ static void fetch_one(const struct d3d9emu_draw *draw, int elem, uint32_t first,
     for (uint32_t i = 0; i < n; i++) decode(type, base + (size_t)i * s->stride, out[i]);
 }
 
-void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n)
+/* Inputs of local vertices [k0, k1) of the run starting at vertex number first. */
+void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0,
+                  uint32_t k1)
 {
     const struct d3d9emu_vdecl *decl = draw->decl;
     struct fetched *in = &ctx->in;
-    fetch_one(draw, decl->position, first, n, in->pos);
-    if (decl->normal >= 0) fetch_one(draw, decl->normal, first, n, in->normal);
-    if (decl->color[0] >= 0) fetch_one(draw, decl->color[0], first, n, in->color0);
-    if (decl->color[1] >= 0) fetch_one(draw, decl->color[1], first, n, in->color1);
+    const uint32_t v0 = first + k0, n = k1 - k0;
+    fetch_one(draw, decl->position, v0, n, in->pos + k0);
+    if (decl->normal >= 0) fetch_one(draw, decl->normal, v0, n, in->normal + k0);
+    if (decl->color[0] >= 0) fetch_one(draw, decl->color[0], v0, n, in->color0 + k0);
+    if (decl->color[1] >= 0) fetch_one(draw, decl->color[1], v0, n, in->color1 + k0);
     if (decl->psize >= 0) {
         float tmp[4];
         const D3DVERTEXELEMENT9 *e = &decl->elements[decl->psize];
         const struct d3d9emu_stream *s = &draw->streams[e->Stream];
-        const uint8_t *base = s->data + e->Offset + (size_t)first * s->stride;
+        const uint8_t *base = s->data + e->Offset + (size_t)v0 * s->stride;
         for (uint32_t i = 0; i < n; i++) {
             decode(e->Type, base + (size_t)i * s->stride, tmp);
-            in->psize[i] = tmp[0];
+            in->psize[k0 + i] = tmp[0];
         }
     }
 }

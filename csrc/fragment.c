@@ -436,7 +436,7 @@ static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *
         __mmask16 live = inside & _mm512_cmpge_epi32_mask(e[0], _mm512_setzero_si512()) &
                          _mm512_cmpge_epi32_mask(e[1], _mm512_setzero_si512()) &
                          _mm512_cmpge_epi32_mask(e[2], _mm512_setzero_si512());
-        if (live) {
+        if (live && owns_row(ctx, y)) {
             struct row r;
             row_setup(&walk, col0, spec ? 8 : 4, &r);
             uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + col0;
@@ -592,6 +592,7 @@ void fragment_single(struct context *ctx, int x, int y, double z, float rhw, con
     const struct d3d9emu_target *tg = &ctx->state.target;
     (void)rhw;
     if (x < ctx->d.rx0 || x >= ctx->d.rx1 || y < ctx->d.ry0 || y >= ctx->d.ry1) return;
+    if (!owns_row(ctx, y)) return;
     ctx->stats.fragments++;
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     uint32_t zq = 0;

@@ -167,6 +167,10 @@ struct context {
     struct d3d9emu_stats stats;
     struct d3d9emu_error error;
     struct derived d;
+    /* raster ownership: this thread draws the rows owns_row() says (16-row bands) */
+    int tid, nthreads;
+    struct pool *pool;            /* the worker thread, started on the first threaded draw */
+    struct context *worker;       /* the worker's copy of this context during a draw */
     /* what d was derived from (derive_state recomputes only what changed) */
     struct d3d9emu_state last;
     const struct d3d9emu_vdecl *last_decl;
@@ -182,23 +186,50 @@ struct context {
     size_t cap_in;
 };
 
+#define BAND_SHIFT 4
+
+static inline int owns_row(const struct context *ctx, int y)
+{
+    return ctx->nthreads == 1 || ((y >> BAND_SHIFT) & 1) == ctx->tid;
+}
+
+/* Whether this thread owns any row of [r0, r1]. */
+static inline int owns_rows(const struct context *ctx, int r0, int r1)
+{
+    if (ctx->nthreads == 1) return 1;
+    if (((r0 >> BAND_SHIFT) & 1) == ctx->tid) return 1;
+    int next = ((r0 >> BAND_SHIFT) + 1) << BAND_SHIFT;    /* first row of the next band */
+    return next <= r1;
+}
+
+/* threads.c */
+struct pool;
+struct pool *pool_new(void);
+void pool_free(struct pool *pool);
+void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg);
+void pool_wait(struct pool *pool);
+void pool_barrier(struct pool *pool);
+int cpu_count(void);
+
 /* context.c */
 int ctx_reserve_vertices(struct context *ctx, size_t n);
 
 /* fetch.c */
-void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n);
+void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0,
+                  uint32_t k1);
 
 /* vertex.c */
 void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl);
-void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n);
+void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t k0, uint32_t k1);
 
 /* light.c */
 void lighting_prepare(struct context *ctx, const struct d3d9emu_vdecl *decl);
 void light_point(const struct lighting *L, const float V[3], const float N[3], const float *c0,
                  const float *c1, float out_d[4], float out_s[4]);
-void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n,
-                    float *vary, int nv);
-void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n, float *vary, int nv);
+void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                    uint32_t n, float *vary, int nv);
+void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                    uint32_t n, float *vary, int nv);
 void phong_pixel(const struct derived *d, const float *p, float out[4]);
 
 /* clip.c */

@@ -162,11 +162,10 @@ static inline void camera_space(const struct derived *d, const float *q, const f
     }
 }
 
-void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n,
-                    float *vary, int nv)
+void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                    uint32_t n, float *vary, int nv)
 {
     const struct derived *d = &ctx->d;
-    const struct fetched *in = &ctx->in;
     const struct lighting *L = &d->lighting;
     for (uint32_t i = 0; i < n; i++) {
         float V[3], N[3];
@@ -179,10 +178,10 @@ void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint3
 }
 
 /* D3DSHADE_PHONG: the varyings the per-pixel equation needs (layout in internal.h). */
-void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n, float *vary, int nv)
+void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                    uint32_t n, float *vary, int nv)
 {
     const struct derived *d = &ctx->d;
-    const struct fetched *in = &ctx->in;
     const struct lighting *L = &d->lighting;
     for (uint32_t i = 0; i < n; i++) {
         float *o = vary + (size_t)i * nv;

@@ -90,6 +90,8 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     int64_t col0 = max64(floor_px(xmin + SUBPIX - 1), d->rx0);
     int64_t col1 = min64(floor_px(xmax), d->rx1 - 1);
     if (row0 > row1 || col0 > col1) return;
+    if (ctx->tid == 0) ctx->stats.triangles_rasterized++;
+    if (!owns_rows(ctx, (int)row0, (int)row1)) return;   /* all in the other thread's bands */
 
     struct tri t;
     for (int i = 0; i < 3; i++) {
@@ -147,7 +149,6 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
 #undef PLANE
     if (d->fs.flat) memcpy(t.flat, provoking, (size_t)(nv < 8 ? nv : 8) * sizeof(float));
 
-    ctx->stats.triangles_rasterized++;
     if (ctx->small && t.zint && xmax - xmin < 16 * SUBPIX && ymax - ymin < 16 * SUBPIX) {
         const int64_t cx[3] = {X[order[0]], X[order[1]], X[order[2]]};
         const int64_t cy[3] = {Y[order[0]], Y[order[1]], Y[order[2]]};
@@ -164,7 +165,7 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
             else if (e->kind == EDGE_LOWER) xl = max64(xl, e->q);
             else if (e->n < 0) empty = 1;
         }
-        if (!empty && xl <= xr) span(ctx, &t, (int)y, (int)xl, (int)xr);
+        if (!empty && xl <= xr && owns_row(ctx, (int)y)) span(ctx, &t, (int)y, (int)xl, (int)xr);
         edge_step(&t.e[0]);
         edge_step(&t.e[1]);
         edge_step(&t.e[2]);

@@ -109,10 +109,11 @@ void d3d9emu_state_reset(struct d3d9emu_state *s, uint32_t zenable, uint32_t wid
         {D3DRS_DESTBLENDALPHA, D3DBLEND_ZERO},
         {D3DRS_BLENDOPALPHA, D3DBLENDOP_ADD},
     };
-    uint32_t options = s->options;
+    uint32_t options = s->options, threads = s->threads;
     struct d3d9emu_target target = s->target;
     memset(s, 0, sizeof(*s));
     s->options = options;
+    s->threads = threads;
     s->target = target;
     for (size_t i = 0; i < sizeof(defaults) / sizeof(defaults[0]); i++)
         s->rs[defaults[i].rs] = defaults[i].value;

@@ -199,13 +199,17 @@ void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl)
     ctx->cached = 1;
 }
 
-void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n)
+/* The vertex stage for local vertices [k0, k1) (threads take disjoint ranges). */
+void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t k0, uint32_t k1)
 {
     const struct derived *d = &ctx->d;
-    const struct fetched *in = &ctx->in;
-    struct pvert *pv = ctx->pv;
-    float *vary = ctx->vary;
     const int nv = d->nv;
+    const uint32_t n = k1 - k0;
+    struct fetched view = {ctx->in.pos + k0, ctx->in.normal + k0, ctx->in.color0 + k0,
+                           ctx->in.color1 + k0, ctx->in.psize + k0};
+    const struct fetched *in = &view;
+    struct pvert *pv = ctx->pv + k0;
+    float *vary = ctx->vary + (size_t)k0 * nv;
 
     if (decl->pretransformed) {
         /* XYZRHW: x, y are screen pixels, z is depth, rhw = 1/w (0 read as 1, as Wine and
@@ -258,11 +262,11 @@ void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uin
     }
 
     if (d->phong) {
-        phong_vertices(ctx, decl, n, vary, nv);
+        phong_vertices(ctx, decl, in, n, vary, nv);
         return;
     }
     if (d->lit) {
-        light_vertices(ctx, decl, n, vary, nv);
+        light_vertices(ctx, decl, in, n, vary, nv);
         return;
     }
     /* Lighting off or pre-transformed: the vertex colours, else white and black (§3.6). */

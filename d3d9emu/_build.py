@@ -15,7 +15,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CSRC = os.path.join(os.path.dirname(HERE), "csrc")
 HEADERS = ["d3d9types.h", "d3d9emu.h"]
 SOURCES = ["context.c", "state.c", "fetch.c", "vertex.c", "light.c", "clip.c", "setup.c", "fragment.c",
-           "lines.c", "draw.c"]
+           "lines.c", "draw.c", "threads.c"]
 
 
 def cdef_text():
@@ -55,7 +55,7 @@ ffibuilder.set_source(
     include_dirs=[os.path.relpath(CSRC)],
     extra_compile_args=compile_args(),
     extra_link_args=shlex.split(os.environ.get("D3D9EMU_LDFLAGS", "")),
-    libraries=["m"],
+    libraries=["m", "pthread"],
 )
 
 if __name__ == "__main__":

@@ -1,0 +1,122 @@
+/* threads.c - one worker thread beside the caller's, for large draws.
+ *
+ * Both threads run the same sequence of phases for a draw: each transforms half of the
+ * vertices, then both walk every primitive in order, each rasterizing only the rows it owns
+ * (alternating bands of 16). A pixel is therefore written by one thread, in primitive order,
+ * and frames are bit-identical to the single-threaded ones. Within a draw the threads meet at
+ * a spinning barrier; between draws the worker sleeps on a condition variable.
+ */
+#include <pthread.h>
+#include <sched.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <unistd.h>
+#include "internal.h"
+
+struct pool {
+    pthread_t thread;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    int have_job, quit;
+    void (*fn)(void *arg);
+    void *arg;
+    atomic_int done;
+    atomic_int arrived;
+    atomic_int generation;
+};
+
+static void *worker_main(void *p)
+{
+    struct pool *pool = p;
+    for (;;) {
+        pthread_mutex_lock(&pool->mu);
+        while (!pool->have_job && !pool->quit) pthread_cond_wait(&pool->cv, &pool->mu);
+        if (pool->quit) {
+            pthread_mutex_unlock(&pool->mu);
+            return NULL;
+        }
+        pool->have_job = 0;
+        void (*fn)(void *) = pool->fn;
+        void *arg = pool->arg;
+        pthread_mutex_unlock(&pool->mu);
+        fn(arg);
+        atomic_store_explicit(&pool->done, 1, memory_order_release);
+    }
+}
+
+struct pool *pool_new(void)
+{
+    struct pool *pool = calloc(1, sizeof(*pool));
+    if (!pool) return NULL;
+    pthread_mutex_init(&pool->mu, NULL);
+    pthread_cond_init(&pool->cv, NULL);
+    if (pthread_create(&pool->thread, NULL, worker_main, pool) != 0) {
+        pthread_cond_destroy(&pool->cv);
+        pthread_mutex_destroy(&pool->mu);
+        free(pool);
+        return NULL;
+    }
+    return pool;
+}
+
+void pool_free(struct pool *pool)
+{
+    if (!pool) return;
+    pthread_mutex_lock(&pool->mu);
+    pool->quit = 1;
+    pthread_cond_signal(&pool->cv);
+    pthread_mutex_unlock(&pool->mu);
+    pthread_join(pool->thread, NULL);
+    pthread_cond_destroy(&pool->cv);
+    pthread_mutex_destroy(&pool->mu);
+    free(pool);
+}
+
+void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg)
+{
+    pthread_mutex_lock(&pool->mu);
+    pool->fn = fn;
+    pool->arg = arg;
+    atomic_store(&pool->done, 0);
+    pool->have_job = 1;
+    pthread_cond_signal(&pool->cv);
+    pthread_mutex_unlock(&pool->mu);
+}
+
+/* Spin a while (the other thread is usually moments away), then yield the core: on a
+ * machine with more busy threads than cores, spinning would starve the thread we wait for. */
+static inline void backoff(unsigned *spins)
+{
+    if (++*spins < 2000) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+    } else {
+        sched_yield();
+    }
+}
+
+void pool_wait(struct pool *pool)
+{
+    unsigned spins = 0;
+    while (!atomic_load_explicit(&pool->done, memory_order_acquire)) backoff(&spins);
+}
+
+/* Two-party barrier: the second to arrive starts the next generation. */
+void pool_barrier(struct pool *pool)
+{
+    int gen = atomic_load_explicit(&pool->generation, memory_order_acquire);
+    if (atomic_fetch_add_explicit(&pool->arrived, 1, memory_order_acq_rel) == 1) {
+        atomic_store_explicit(&pool->arrived, 0, memory_order_relaxed);
+        atomic_fetch_add_explicit(&pool->generation, 1, memory_order_release);
+        return;
+    }
+    unsigned spins = 0;
+    while (atomic_load_explicit(&pool->generation, memory_order_acquire) == gen) backoff(&spins);
+}
+
+int cpu_count(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}

@@ -1,0 +1,93 @@
+"""Two threads draw exactly the frame one thread draws (each pixel has one owner, written in
+primitive order), for the draws large enough to be shared."""
+import os
+import sys
+
+import numpy as np
+import pytest
+
+from helpers import TL_DTYPE, make_device
+from d3d9emu import *
+
+
+def render(threads, scene):
+    dev = make_device(320, 240)
+    dev._state.threads = threads
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    scene(dev)
+    return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy(), dev.stats
+
+
+def big_quads(dev):
+    # 4 vertices covering the screen: vertices on one thread, rasterization shared
+    dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
+    for k, z in enumerate((0.9, 0.5, 0.7)):
+        v = np.zeros(4, TL_DTYPE)
+        v["x"], v["y"] = [0, 320, 0, 320], [0, 0, 240, 240]
+        v["z"], v["rhw"] = z, 1.0
+        v["color"] = [0xFFFF0000 >> (8 * k), 0xFF00FF00, 0xFF0000FF, 0xFFFFFFFF]
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, v, TL_DTYPE.itemsize)
+
+
+def many_triangles(dev):
+    # 20,000 random small and large triangles in one draw: vertices split between the threads,
+    # chunked, every ZFUNC-relevant overlap resolved in primitive order
+    rng = np.random.default_rng(11)
+    n = 20000
+    v = np.zeros(3 * n, TL_DTYPE)
+    c = rng.uniform([0, 0], [320, 240], (n, 2))
+    size = rng.choice([2.0, 6.0, 40.0], n)
+    pts = c[:, None, :] + rng.uniform(-1, 1, (n, 3, 2)) * size[:, None, None]
+    v["x"], v["y"] = pts[..., 0].ravel(), pts[..., 1].ravel()
+    v["z"] = np.repeat(rng.uniform(0, 1, n), 3)
+    v["rhw"] = 1.0
+    v["color"] = rng.integers(0, 2**32, 3 * n, dtype=np.uint32)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, TL_DTYPE.itemsize)
+
+
+def lit_grid(dev):
+    # an indexed 80x80 grid in perspective, lit, with clipping at the near plane
+    n = 80
+    xs = np.linspace(-20, 20, n, dtype=np.float32)
+    gx, gz = np.meshgrid(xs, xs)
+    verts = np.zeros((n * n, 6), np.float32)
+    verts[:, 0], verts[:, 1], verts[:, 2] = gx.ravel(), np.sin(gx.ravel()) * 0.5, gz.ravel()
+    verts[:, 4] = 1.0
+    idx = []
+    for i in range(n - 1):
+        for j in range(n - 1):
+            a, b, c_, d = i * n + j, i * n + j + 1, (i + 1) * n + j, (i + 1) * n + j + 1
+            idx += [a, c_, b, b, c_, d]
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+    m = D3DMATERIAL9()
+    m.Diffuse = m.Ambient = D3DXCOLOR(0.2, 0.6, 1.0, 1.0)
+    dev.SetMaterial(m)
+    dev.LightEnable(0, TRUE)
+    dev.SetRenderState(D3DRS_AMBIENT, 0xFF202020)
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 3, -15), D3DXVECTOR3(0, 0, 0),
+                                                    D3DXVECTOR3(0, 1, 0)))
+    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 3, 4 / 3, 0.5, 100))
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, n * n, len(idx) // 3, np.array(idx, np.uint16),
+                               D3DFMT_INDEX16, verts, 24)
+
+
+def wireframe_and_points(dev):
+    many_triangles(dev)
+    dev.SetRenderState(D3DRS_FILLMODE, D3DFILL_WIREFRAME)
+    many_triangles(dev)
+
+
+@pytest.mark.parametrize("scene", [big_quads, many_triangles, lit_grid, wireframe_and_points])
+def test_two_threads_bit_identical(scene):
+    one = render(1, scene)
+    two = render(2, scene)
+    assert np.array_equal(one[0], two[0])
+    assert np.array_equal(one[1], two[1])
+    # the same work was done: every fragment counted once
+    assert one[2]["fragments"] == two[2]["fragments"]
+    assert one[2]["triangles"] == two[2]["triangles"]
+    assert one[2]["threaded_draws"] == 0 and two[2]["threaded_draws"] > 0
