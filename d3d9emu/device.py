@@ -117,6 +117,7 @@ class IDirect3DDevice9(Unknown):
                               lib.D3DTS_PROJECTION: ffi.addressof(self._state, "projection")}
         if os.environ.get("D3D9EMU_FORCE_GENERIC"):
             self._state.options |= lib.D3D9EMU_OPT_FORCE_GENERIC
+        self.set_threads(os.environ.get("D3D9EMU_THREADS", 0))
         if devtype == lib.D3DDEVTYPE_REF:
             from .ref import RefBackend
             self._backend = RefBackend(self)
@@ -273,6 +274,15 @@ class IDirect3DDevice9(Unknown):
         """Write every presented frame to folder/frame_NNNNN.png (None stops). The environment
         variable D3D9EMU_CAPTURE_DIR does the same for unmodified programs."""
         self._capture_dir = os.fspath(folder) if folder is not None else None
+
+    def set_threads(self, n):
+        """Rasterizer threads: 1, 2, or 0 for two where the machine has two cores (the
+        default; D3D9EMU_THREADS sets it for unmodified programs). Frames are bit-identical
+        either way; only large draws (many vertices, or a large screen area) are shared."""
+        n = int(n)
+        if n not in (0, 1, 2):
+            raise ValueError("threads must be 0 (automatic), 1 or 2, not %r" % n)
+        self._state.threads = n
 
     @property
     def stats(self):
