@@ -261,9 +261,74 @@ def scene_draw_overhead(repeats):
             "python_us_per_draw": round((t_api - t_c) / 1000 * 1e6, 2)}
 
 
+def scene_lit_vertices(repeats):
+    """Lit vertices per second through the vertex stage alone (ProcessVertices' path), for 0,
+    1, 3 and 8 point lights with specular, and 1 directional light without."""
+    dev = make_device(64, 64)
+    n = 100_000
+    rng = np.random.default_rng(2)
+    v = np.zeros((n, 6), np.float32)
+    v[:, :3] = rng.uniform(-10, 10, (n, 3))
+    nrm = rng.normal(size=(n, 3))
+    v[:, 3:] = nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
+    vb = dev.CreateVertexBuffer(v.nbytes, 0, 0, D3DPOOL_MANAGED)
+    vb.Lock(0, 0, 0, np.float32)[:] = v.ravel()
+    vb.Unlock()
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+    dev.SetStreamSource(0, vb, 0, 24)
+    m = D3DMATERIAL9()
+    m.Diffuse = m.Ambient = m.Specular = D3DXCOLOR(0.8, 0.6, 0.4, 1)
+    m.Power = 16
+    dev.SetMaterial(m)
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 10, -30), D3DXVECTOR3(0, 0, 0),
+                                                    D3DXVECTOR3(0, 1, 0)))
+    out = []
+    for lights, kind, spec in ((0, D3DLIGHT_POINT, True), (1, D3DLIGHT_POINT, True), (3, D3DLIGHT_POINT, True),
+                               (8, D3DLIGHT_POINT, True), (1, D3DLIGHT_DIRECTIONAL, False)):
+        for i in range(8):
+            dev.LightEnable(i, FALSE)
+        for i in range(lights):
+            l = D3DLIGHT9()
+            l.Type = kind
+            l.Diffuse = l.Specular = l.Ambient = D3DXCOLOR(0.5, 0.5, 0.5, 1)
+            l.Position = D3DXVECTOR3(i * 3 - 10, 5, -5)
+            l.Direction = D3DXVECTOR3(1, -1, 1)
+            l.Range = 1000
+            l.Attenuation0 = 1
+            l.Attenuation1 = 0.01
+            dev.SetLight(i, l)
+            dev.LightEnable(i, TRUE)
+        dev.SetRenderState(D3DRS_SPECULARENABLE, spec)
+        t = timed(lambda: dev.process_vertices(0, n), repeats)
+        out.append({"scene": "lit_vertices", "lights": lights,
+                    "type": "point" if kind == D3DLIGHT_POINT else "directional", "specular": spec,
+                    "mvert_per_s": round(n / t / 1e6, 2)})
+    return out
+
+
+def scene_point_light_grid(repeats):
+    """The lecture's point-light grid sample (samples/point_light_grid.py), one 800x600 view."""
+    import point_light_grid as s
+    out = []
+    for shade in ("gouraud", "phong"):
+        s.Shade = shade
+        s.Device = make_device(s.Width, s.Height)
+        s.Setup()
+
+        def frame():
+            s.Display(0.0)
+            readback(s.Device)
+        t = timed(frame, repeats)
+        s.Cleanup()
+        out.append({"scene": "point_light_grid", "shade": shade, "size": "800x600",
+                    "frame_ms": round(t * 1e3, 3)})
+    return out
+
+
 SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": scene_point_light,
           "point_light_phong": scene_point_light_phong, "tiny_tris": scene_tiny_tris,
-          "draw_overhead": scene_draw_overhead}
+          "draw_overhead": scene_draw_overhead, "lit_vertices": scene_lit_vertices,
+          "point_light_grid": scene_point_light_grid}
 
 
 def main(argv=None):
@@ -272,7 +337,9 @@ def main(argv=None):
     p.add_argument("--repeats", type=int, default=15)
     args = p.parse_args(argv)
     for name in args.scenes:
-        print(json.dumps(SCENES[name](args.repeats)), flush=True)
+        result = SCENES[name](args.repeats)
+        for line in result if isinstance(result, list) else [result]:
+            print(json.dumps(line), flush=True)
 
 
 if __name__ == "__main__":

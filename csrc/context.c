@@ -68,3 +68,24 @@ int ctx_reserve_vertices(struct context *ctx, size_t n)
     ctx->cap_vertices = cap;
     return 1;
 }
+
+/* Fill the rectangle [x0, x1) x [y0, y1) of a surface with a 16- or 32-bit value, leaving the
+ * bits in keep (32-bit surfaces) as they were: Clear's inner loop. Python has checked the
+ * rectangle against the surface. */
+void d3d9emu_fill(uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0, int32_t y0, int32_t x1,
+                  int32_t y1, uint32_t value, uint32_t keep)
+{
+    for (int32_t y = y0; y < y1; y++) {
+        uint8_t *row = base + (size_t)y * (size_t)pitch;
+        if (bpp == 2) {
+            uint16_t *p = (uint16_t *)row + x0;
+            for (int32_t x = 0; x < x1 - x0; x++) p[x] = (uint16_t)value;
+        } else if (keep == 0) {
+            uint32_t *p = (uint32_t *)row + x0;
+            for (int32_t x = 0; x < x1 - x0; x++) p[x] = value;
+        } else {
+            uint32_t *p = (uint32_t *)row + x0;
+            for (int32_t x = 0; x < x1 - x0; x++) p[x] = (p[x] & keep) | value;
+        }
+    }
+}

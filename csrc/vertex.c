@@ -160,6 +160,10 @@ void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl)
         int x1 = (int)(vp->X + vp->Width), y1 = (int)(vp->Y + vp->Height);
         if (x1 > (int)s->target.width) x1 = (int)s->target.width;
         if (y1 > (int)s->target.height) y1 = (int)s->target.height;
+        if (s->target.depth) {   /* never write past a (too small) depth surface */
+            if (x1 > (int)s->target.depth_width) x1 = (int)s->target.depth_width;
+            if (y1 > (int)s->target.depth_height) y1 = (int)s->target.depth_height;
+        }
         if (s->rs[D3DRS_SCISSORTESTENABLE]) {
             if (s->scissor.left > x0) x0 = s->scissor.left;
             if (s->scissor.top > y0) y0 = s->scissor.top;

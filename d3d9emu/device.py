@@ -347,33 +347,32 @@ class IDirect3DDevice9(Unknown):
             c = _dword(Color)
             if rt.format == lib.D3DFMT_X8R8G8B8:
                 c |= 0xFF000000        # the unused byte reads as opaque, as the draws write it
-            px = rt.pixels()
             for x0, y0, x1, y1 in rects:
-                px[y0:y1, x0:x1] = c
+                lib.d3d9emu_fill(rt._cptr, rt.pitch, 4, x0, y0, x1, y1, c, 0)
         if Flags & (lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL):
             z = min(max(float(Z), 0.0), 1.0)
-            px = ds.pixels()
             f = ds.format
+            keep = 0
+            if f == lib.D3DFMT_D32F_LOCKABLE:
+                value = struct.unpack("<I", struct.pack("<f", z))[0]
+            elif f in (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE):
+                value = int(z * 65535.0 + 0.5)
+            elif f == lib.D3DFMT_D32:
+                value = int(z * 4294967295.0 + 0.5)
+            else:      # D24S8 / D24X8: depth in bits 31..8, stencil 7..0
+                value = 0
+                if Flags & lib.D3DCLEAR_ZBUFFER:
+                    value |= int(z * 16777215.0 + 0.5) << 8
+                else:
+                    keep |= 0xFFFFFF00
+                if Flags & lib.D3DCLEAR_STENCIL:
+                    value |= int(Stencil) & 0xFF
+                else:
+                    keep |= 0xFF
             for x0, y0, x1, y1 in rects:
-                region = px[y0:y1, x0:x1]
-                if f == lib.D3DFMT_D32F_LOCKABLE:
-                    region[...] = np.float32(z)
-                elif f in (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE):
-                    region[...] = int(z * 65535.0 + 0.5)
-                elif f == lib.D3DFMT_D32:
-                    region[...] = int(z * 4294967295.0 + 0.5)
-                else:      # D24S8 / D24X8: depth in bits 31..8, stencil 7..0
-                    keep = np.uint32(0)
-                    new = np.uint32(0)
-                    if Flags & lib.D3DCLEAR_ZBUFFER:
-                        new |= np.uint32(int(z * 16777215.0 + 0.5) << 8)
-                    else:
-                        keep |= np.uint32(0xFFFFFF00)
-                    if Flags & lib.D3DCLEAR_STENCIL:
-                        new |= np.uint32(int(Stencil) & 0xFF)
-                    else:
-                        keep |= np.uint32(0xFF)
-                    region[...] = (region & keep) | new
+                x1, y1 = min(x1, ds.width), min(y1, ds.height)
+                if x1 > x0 and y1 > y0:
+                    lib.d3d9emu_fill(ds._cptr, ds.pitch, ds.bpp, x0, y0, x1, y1, value, keep)
         return D3D_OK
 
     def Present(self, pSourceRect=None, pDestRect=None, hDestWindowOverride=None, pDirtyRegion=None):

@@ -98,3 +98,13 @@ def test_render_to_another_target(device):
     draw_tl(device, D3DPT_TRIANGLESTRIP, tl_vertices([(0, 0), (4, 0), (0, 4), (4, 4)], 0xFFFFFFFF))
     img = rt.to_rgba()
     assert tuple(img[1, 1]) == (255, 255, 255, 255) and tuple(img[10, 10]) == (0, 0, 255, 255)
+
+
+def test_render_target_larger_than_depth_surface_is_safe(device):
+    # D3D9 leaves this undefined; d3d9emu never writes past the smaller depth surface
+    big = device.CreateRenderTarget(128, 128, D3DFMT_A8R8G8B8, D3DMULTISAMPLE_NONE, 0, False)
+    device.SetRenderTarget(0, big)           # the 64x64 auto depth surface stays bound
+    device.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    draw_tl(device, D3DPT_TRIANGLESTRIP, tl_vertices([(0, 0), (128, 0), (0, 128), (128, 128)], 0xFFFFFFFF))
+    img = big.to_rgba()
+    assert img[10, 10, 0] == 255 and img[100, 100, 0] == 0
