@@ -331,15 +331,46 @@ SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": sce
           "point_light_grid": scene_point_light_grid}
 
 
+THREADS = 1
+
+
+def make_device_threads(width, height, devtype=None):
+    dev = _make_device(width, height, devtype)
+    dev.set_threads(THREADS)
+    return dev
+
+
+_make_device = make_device
+make_device = make_device_threads     # every scene builds its device through this
+
+
+def run_scenes(names, repeats, threads):
+    """Yield the result lines of the scenes with the given rasterizer thread count."""
+    global THREADS
+    THREADS = threads
+    for name in names:
+        result = SCENES[name](repeats)
+        for line in result if isinstance(result, list) else [result]:
+            line["threads"] = threads
+            yield line
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenes", nargs="*", default=list(SCENES))
     p.add_argument("--repeats", type=int, default=15)
+    p.add_argument("--threads", default="1,2", help="rasterizer thread counts to run (default 1,2)")
+    p.add_argument("--report", action="store_true",
+                   help="also write bench/REPORT.md and bench/report.png from this run")
     args = p.parse_args(argv)
-    for name in args.scenes:
-        result = SCENES[name](args.repeats)
-        for line in result if isinstance(result, list) else [result]:
+    lines = []
+    for t in [int(x) for x in args.threads.split(",")]:
+        for line in run_scenes(args.scenes, args.repeats, t):
             print(json.dumps(line), flush=True)
+            lines.append(line)
+    if args.report:
+        from report import write_report
+        write_report(lines)
 
 
 if __name__ == "__main__":
