@@ -134,7 +134,11 @@ class GL:
         from OpenGL import GL as gl
         from OpenGL import osmesa
         self.gl, self.np = gl, np
-        self.ctx = osmesa.OSMesaCreateContextExt(osmesa.OSMESA_BGRA, 24, 8, 0, None)
+        from OpenGL.error import NullFunctionError
+        try:
+            self.ctx = osmesa.OSMesaCreateContextExt(osmesa.OSMESA_BGRA, 24, 8, 0, None)
+        except NullFunctionError:
+            raise RuntimeError("libOSMesa could not be loaded") from None
         if not self.ctx:
             raise RuntimeError("OSMesaCreateContextExt failed")
         self.buf = np.zeros((H, W, 4), np.uint8)
@@ -534,18 +538,16 @@ def main(argv=None):
         if n not in RENDERERS:
             p.error("unknown renderer %r" % n)
     peers = [n for n in names if RENDERERS[n]["kind"] == "gl"]
-    ok = []
-    for n in peers:
-        r = run_child(n, ["--probe"])
-        if "gl_renderer" in r:
-            ok.append(n)
-            print(json.dumps(r), flush=True)
-        else:
-            print(json.dumps({"renderer": n, "skipped": r.get("skipped") or r.get("error")}), flush=True)
+    probes = [run_child(n, ["--probe"]) for n in peers]
+    ok = [r["renderer"] for r in probes if "gl_renderer" in r]
     if peers and not ok:
-        print("peers.py: skipped: no Mesa peer could make an OSMesa context "
-              "(apt-get install -y libosmesa6; pip install PyOpenGL)", flush=True)
+        why = probes[0].get("skipped") or probes[0].get("error")
+        print("peers.py: skipped, no Mesa peer (%s); install them with apt-get install -y libosmesa6 "
+              "and pip install PyOpenGL" % why, flush=True)
         return 0
+    for r in probes:
+        print(json.dumps(r if "gl_renderer" in r else
+                         {"renderer": r["renderer"], "skipped": r.get("skipped") or r.get("error")}), flush=True)
     names = [n for n in names if RENDERERS[n]["kind"] == "d3d9emu" or n in ok]
 
     import numpy as np
