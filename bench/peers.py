@@ -436,6 +436,11 @@ def gl_worker(name, scene, repeats, budget, frame_out):
         return {"submit": t1 - t0, "finish": t2 - t1, "readback": t3 - t2}
     res = {"scene": scene, "renderer": name}
     res.update(time_frames(frame, repeats, budget))
+    t = res["frame_ms"] / 1e3
+    if scene == "fill":
+        res["mpix_per_s"] = round(10 * W * H / t / 1e6, 1)
+    elif scene == "tiny_tris":
+        res["mtri_per_s"] = round(100_000 / t / 1e6, 2)
     # One more, untimed frame counting the samples that pass the depth test.
     gl = g.gl
     q = int(g.np.ravel(gl.glGenQueries(1))[0])
@@ -512,7 +517,8 @@ def main(argv=None):
     p.add_argument("--budget", type=float, default=5.0,
                    help="seconds of timed frames a peer may take per scene; fewer repeats then (5)")
     p.add_argument("--png", metavar="DIR", help="save each renderer's last frame as DIR/SCENE-RENDERER.png")
-    p.add_argument("--table", action="store_true", help="print a markdown table of frame times at the end")
+    p.add_argument("--table", action="store_true", help="print a markdown table of each run at its end")
+    p.add_argument("--rounds", type=int, default=1, help="run the whole comparison this many times (1)")
     p.add_argument("--worker", help=argparse.SUPPRESS)
     p.add_argument("--scene", help=argparse.SUPPRESS)
     p.add_argument("--frame-out", help=argparse.SUPPRESS)
@@ -550,10 +556,20 @@ def main(argv=None):
                          {"renderer": r["renderer"], "skipped": r.get("skipped") or r.get("error")}), flush=True)
     names = [n for n in names if RENDERERS[n]["kind"] == "d3d9emu" or n in ok]
 
-    import numpy as np
-    tmp = tempfile.mkdtemp(prefix="peers-")
     if args.png:
         os.makedirs(args.png, exist_ok=True)
+    for k in range(1, args.rounds + 1):
+        one_run(args, names, k)
+    return 0
+
+
+def one_run(args, names, round_no):
+    """Every scene through every renderer; the ratios and checks of each scene."""
+    import numpy as np
+    tag = {"round": round_no}
+    print(json.dumps({**tag, "run": "start", "loadavg": [round(x, 2) for x in os.getloadavg()],
+                      "cpus": os.cpu_count()}), flush=True)
+    tmp = tempfile.mkdtemp(prefix="peers-")
     table = {}
     for scene in args.scenes:
         results, frames = {}, {}
@@ -561,7 +577,7 @@ def main(argv=None):
             out = os.path.join(tmp, "%s-%s.npy" % (scene, n))
             r = run_child(n, ["--scene", scene, "--repeats", str(args.repeats), "--budget",
                               str(args.budget), "--frame-out", out])
-            r.setdefault("scene", scene)
+            r = {**tag, "scene": scene, **r}
             print(json.dumps(r), flush=True)
             if "frame_ms" in r:
                 results[n] = r
@@ -579,22 +595,28 @@ def main(argv=None):
             ratios = {peer: round(results[d]["frame_ms"] / results[peer]["frame_ms"], 3)
                       for peer in results if RENDERERS[peer]["kind"] == "gl"}
             if ratios:
-                print(json.dumps({"scene": scene, "ratio": d + "/peer", **ratios}), flush=True)
+                table[(scene, d + "/")] = ratios
+                print(json.dumps({**tag, "scene": scene, "ratio": d + "/peer", **ratios}), flush=True)
         if BASELINE in frames:
             for n, f in frames.items():
                 if n != BASELINE:
-                    print(json.dumps({"scene": scene, "check": n + " vs " + BASELINE,
+                    print(json.dumps({**tag, "scene": scene, "check": n + " vs " + BASELINE,
                                       **compare(scene, frames[BASELINE], f)}), flush=True)
     os.rmdir(tmp)
+    print(json.dumps({**tag, "run": "end", "loadavg": [round(x, 2) for x in os.getloadavg()]}), flush=True)
     if args.table and table:
         cols = [n for n in names if any((s, n) in table for s in args.scenes)]
-        print("\n| scene | " + " | ".join(cols) + " |")
-        print("|---|" + "---:|" * len(cols))
+        peers = [n for n in cols if RENDERERS[n]["kind"] == "gl"]
+        emus = [n for n in cols if RENDERERS[n]["kind"] == "d3d9emu"]
+        ratio_cols = [(d, q) for d in emus for q in peers]
+        print("\nround %d: frame times in ms (medians); d3d9emu/peer ratios (< 1: d3d9emu faster)\n" % round_no)
+        print("| scene | " + " | ".join(cols) + "".join(" | %s / %s" % (d, q) for d, q in ratio_cols) + " |")
+        print("|---|" + "---:|" * (len(cols) + len(ratio_cols)))
         for s in args.scenes:
-            print("| %s | " % s + " | ".join("%.2f" % table[(s, n)] if (s, n) in table else "-"
-                                              for n in cols) + " |")
-    return 0
-
+            cells = ["%.2f" % table[(s, n)] if (s, n) in table else "-" for n in cols]
+            cells += ["%.2f" % table[(s, d + "/")][q] if q in table.get((s, d + "/"), {}) else "-"
+                      for d, q in ratio_cols]
+            print("| %s | " % s + " | ".join(cells) + " |", flush=True)
 
 if __name__ == "__main__":
     sys.exit(main())
