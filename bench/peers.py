@@ -457,6 +457,55 @@ def gl_worker(name, scene, repeats, budget, frame_out):
     return res
 
 
+def paired_worker(peer, scene, threads, repeats, budget):
+    """d3d9emu (bench/run.py's frame for the scene, on a device with the given threads) and
+    the peer in one process, frames alternating (d3d9emu first on even pairs, the peer first on
+    odd ones), so both see the same background load; medians of each and of the pair ratios."""
+    import run
+    g = GL()
+    draw = GL_SCENES[scene](g)          # first: gl_color_cube borrows the sample's module
+    finish = g.r10.glFinish
+
+    def gl_frame():
+        draw()
+        finish()
+        g.read_frame()
+    captured = []
+    make_device, timed = run.make_device, run.timed
+
+    def make_device_threads(*a, **k):
+        dev = make_device(*a, **k)
+        dev.set_threads(threads)
+        return dev
+
+    def capture(frame, repeats, warmup=2):
+        captured.append(frame)
+        return 1.0
+    run.make_device, run.timed = make_device_threads, capture
+    try:
+        run.SCENES[scene](1)
+    finally:
+        run.make_device, run.timed = make_device, timed
+    emu_frame = captured[0]
+    pc = time.perf_counter
+    t0 = pc()
+    for _ in range(2):
+        emu_frame()
+        gl_frame()
+    pair = (pc() - t0) / 2
+    n = max(3, min(repeats, int(budget / max(pair, 1e-6))))
+    te, tp = [], []
+    for i in range(n):
+        for f in ((emu_frame, gl_frame) if i % 2 == 0 else (gl_frame, emu_frame)):
+            t0 = pc()
+            f()
+            (te if f is emu_frame else tp).append(pc() - t0)
+    return {"scene": scene, "paired": "d3d9emu-%dt/%s" % (threads, peer), "d3d9emu_ms": median_ms(te),
+            "peer_ms": median_ms(tp), "ratio": round(statistics.median(te) / statistics.median(tp), 3),
+            "median_pair_ratio": round(statistics.median(a / b for a, b in zip(te, tp)), 3),
+            "pairs": n, "gl_renderer": g.renderer}
+
+
 def probe(name):
     """Can this peer make an OSMesa context with the driver asked for?"""
     try:
@@ -519,7 +568,10 @@ def main(argv=None):
     p.add_argument("--png", metavar="DIR", help="save each renderer's last frame as DIR/SCENE-RENDERER.png")
     p.add_argument("--table", action="store_true", help="print a markdown table of each run at its end")
     p.add_argument("--rounds", type=int, default=1, help="run the whole comparison this many times (1)")
+    p.add_argument("--paired", action="store_true",
+                   help="instead: d3d9emu and each peer in one process, frames alternating")
     p.add_argument("--worker", help=argparse.SUPPRESS)
+    p.add_argument("--threads", type=int, default=1, help=argparse.SUPPRESS)
     p.add_argument("--scene", help=argparse.SUPPRESS)
     p.add_argument("--frame-out", help=argparse.SUPPRESS)
     p.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
@@ -529,6 +581,8 @@ def main(argv=None):
         spec = RENDERERS[args.worker]
         if args.probe:
             res = probe(args.worker)
+        elif args.paired:
+            res = paired_worker(args.worker, args.scene, args.threads, args.repeats, args.budget)
         elif spec["kind"] == "d3d9emu":
             res = d3d9emu_worker(args.scene, spec["threads"], args.repeats, args.frame_out)
         else:
@@ -559,8 +613,37 @@ def main(argv=None):
     if args.png:
         os.makedirs(args.png, exist_ok=True)
     for k in range(1, args.rounds + 1):
-        one_run(args, names, k)
+        (paired_run if args.paired else one_run)(args, names, k)
     return 0
+
+
+def paired_run(args, names, round_no):
+    tag = {"round": round_no}
+    print(json.dumps({**tag, "run": "start", "mode": "paired", "loadavg": [round(x, 2) for x in os.getloadavg()],
+                      "cpus": os.cpu_count()}), flush=True)
+    emus = [n for n in names if RENDERERS[n]["kind"] == "d3d9emu"]
+    peers = [n for n in names if RENDERERS[n]["kind"] == "gl"]
+    table = {}
+    for scene in args.scenes:
+        for d in emus:
+            for q in peers:
+                r = run_child(q, ["--paired", "--scene", scene, "--threads", str(RENDERERS[d]["threads"]),
+                                  "--repeats", str(args.repeats), "--budget", str(args.budget)])
+                r = {**tag, "scene": scene, **r}
+                print(json.dumps(r), flush=True)
+                if "ratio" in r:
+                    table[(scene, d, q)] = r
+    print(json.dumps({**tag, "run": "end", "loadavg": [round(x, 2) for x in os.getloadavg()]}), flush=True)
+    if args.table and table:
+        cols = [(d, q) for d in emus for q in peers]
+        print("\nround %d, paired: d3d9emu ms / peer ms = ratio (medians of alternating frames)\n" % round_no)
+        print("| scene | " + " | ".join("%s / %s" % c for c in cols) + " |")
+        print("|---|" + "---:|" * len(cols))
+        for s in args.scenes:
+            cells = ["%.2f / %.2f = %.2f" % (table[(s,) + c]["d3d9emu_ms"], table[(s,) + c]["peer_ms"],
+                                             table[(s,) + c]["ratio"]) if (s,) + c in table else "-"
+                     for c in cols]
+            print("| %s | " % s + " | ".join(cells) + " |", flush=True)
 
 
 def one_run(args, names, round_no):
