@@ -25,11 +25,14 @@ measurements taken seconds apart. Output: one JSON line per scene and renderer (
 repeats; slow renderers get fewer repeats, at least 3, within --budget seconds), then per scene
 the d3d9emu/peer ratios of the frame times (< 1: d3d9emu is faster) and a check line comparing
 each peer's frame with d3d9emu-1t's (and d3d9emu-2t's with d3d9emu-1t's, which must be
-identical). Without PyOpenGL or libOSMesa it prints one line saying so and exits 0.
+identical). --paired runs d3d9emu and one peer in one process instead, frames alternating, so
+both see the same background load (steadier ratios on a shared machine). Without PyOpenGL or
+libOSMesa it prints one line saying so and exits 0. bench/PEERS.md has results and caveats.
 
     python bench/peers.py                          # every scene, every renderer
     python bench/peers.py point_light --renderers d3d9emu-1t,llvmpipe-1t
-    python bench/peers.py --png /tmp/peers --table # also PNGs and a markdown table
+    python bench/peers.py --paired --table         # paired ratios and a markdown table
+    python bench/peers.py --png /tmp/peers         # also each renderer's last frame as a PNG
 
 Install the peers (Debian 12 / Mesa 22.3): apt-get install -y libosmesa6; pip install PyOpenGL.
 """
