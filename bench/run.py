@@ -18,7 +18,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # numpy's BLAS threads spin
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(os.path.dirname(HERE), "samples"))
+# this checkout's package and samples first (not another installed copy)
+sys.path[:0] = [os.path.dirname(HERE), os.path.join(os.path.dirname(HERE), "samples")]
 
 from d3d9emu import *  # noqa: E402,F401,F403
 

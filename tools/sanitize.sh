@@ -10,7 +10,8 @@ cd "$work"
 export D3D9EMU_CFLAGS="-O1 -g -std=c11 -ffp-contract=off -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
 export D3D9EMU_LDFLAGS="-fsanitize=address,undefined"
 python setup.py -q build_ext --inplace 2>&1 | grep -v -i "warn" || true
-nm -D d3d9emu/_native*.so | grep -q __asan_report || { echo "the build is not instrumented" >&2; exit 1; }
+syms=$(nm -D d3d9emu/_native*.so)
+grep -q __asan_report <<<"$syms" || { echo "the build is not instrumented" >&2; exit 1; }
 asan=$(gcc -print-file-name=libasan.so)
 ubsan=$(gcc -print-file-name=libubsan.so)
 # Python itself is not instrumented: preload the runtimes; leaks of the interpreter are not ours.
