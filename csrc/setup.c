@@ -94,10 +94,6 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     if (!owns_rows(ctx, (int)row0, (int)row1)) return;   /* all in the other thread's bands */
 
     struct tri t;
-    for (int i = 0; i < 3; i++) {
-        int a = order[i], b = order[(i + 1) % 3];
-        edge_init(&t.e[i], X[a], Y[a], X[b], Y[b], (int)row0);
-    }
 
     /* Plane equations for depth, 1/w and the varyings, from the snapped positions, evaluated
      * at the anchor (col0, row0). */
@@ -154,6 +150,10 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
         const int64_t cy[3] = {Y[order[0]], Y[order[1]], Y[order[2]]};
         ctx->small(ctx, &t, cx, cy, (int)row0, (int)row1);
         return;
+    }
+    for (int i = 0; i < 3; i++) {
+        int a = order[i], b = order[(i + 1) % 3];
+        edge_init(&t.e[i], X[a], Y[a], X[b], Y[b], (int)row0);
     }
     span_fn span = ctx->span;
     for (int64_t y = row0; y <= row1; y++) {
