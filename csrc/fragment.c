@@ -350,14 +350,26 @@ static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint
     __mmask16 pass = live;
     __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
     if (ztest) {
-        const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
-        const __m512i dz = _mm512_set1_epi64(r->dZ), zmax = _mm512_set1_epi64(r->zmax);
-        const __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(r->Zr + r->dZ * (int64_t)k0),
-                                             _mm512_mullo_epi64(lane64, dz));
-        const __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
-        __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
-        __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
-        zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
+        const int64_t zb = r->Zr + r->dZ * (int64_t)k0;
+        const int64_t hb = zb >> Z_FRAC, lb = zb & ((1ll << Z_FRAC) - 1);
+        if (r->dZ > -(1ll << 26) && r->dZ < (1ll << 26) && hb > -(1ll << 30) && hb < (1ll << 30) &&
+            r->zmax < (1ll << 30)) {
+            /* The same integers in 32-bit lanes: (zb + dZ l) >> 24 = hb + ((lb + dZ l) >> 24),
+             * exact while 15 |dZ| + 2^24 < 2^31 - the usual case, depth changing slowly. */
+            const __m512i t = _mm512_add_epi32(_mm512_set1_epi32((int32_t)lb),
+                                               _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)r->dZ)));
+            __m512i z = _mm512_add_epi32(_mm512_srai_epi32(t, Z_FRAC), _mm512_set1_epi32((int32_t)hb));
+            z = _mm512_max_epi32(z, _mm512_setzero_si512());
+            zq = _mm512_min_epi32(z, _mm512_set1_epi32((int32_t)r->zmax));
+        } else {
+            const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+            const __m512i dz = _mm512_set1_epi64(r->dZ), zmax = _mm512_set1_epi64(r->zmax);
+            const __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(zb), _mm512_mullo_epi64(lane64, dz));
+            const __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
+            __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
+            __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
+            zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
+        }
         old = _mm512_maskz_loadu_epi32(live, dp);
         pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
     }
