@@ -1,16 +1,49 @@
-"""The reference device (D3DDEVTYPE_REF): the pipeline in float64 numpy, written for reading."""
+"""The reference device (D3DDEVTYPE_REF): the fixed-function pipeline in float64 numpy,
+written to be read.
+
+Microsoft shipped a reference rasterizer so that every Direct3D 9 driver could be checked
+against one slow, obviously correct implementation. This package is d3d9emu's: the same
+stages as the C device (csrc/), each written plainly from the formulas of the spec digest
+(``shared/spec/D3D9_FIXED_FUNCTION.md``), in float64, with no fast paths::
+
+    fetch.py      decode vertex elements from the streams (every D3DDECLTYPE)
+    state.py      the device state a draw reads, and what is derived from it once per draw
+    vertex.py     transform to clip space, clip codes, projection, per-vertex varyings
+    lighting.py   the lighting equation (per vertex, or per pixel for D3DSHADE_PHONG)
+    clip.py       the clip planes, Sutherland-Hodgman polygon clipping, line clipping
+    raster.py     snapping, the fill rule, coverage of triangles / lines / points, interpolation
+    fragment.py   depth test, alpha test, blending, colour write
+    pipeline.py   one draw: assembly, culling, fill modes, primitives in order
+
+The front end is shared: ``CreateDevice(..., D3DDEVTYPE_REF, ...)`` builds the same Python
+device (validation, state, resources); only the backend differs. The device fills the same
+``struct d3d9emu_draw`` for both and calls ``RefBackend.draw`` instead of the C
+``d3d9emu_draw``.
+
+Where the two devices must agree exactly. Coverage is decided by integer arithmetic on snapped
+positions, and the positions themselves are computed by both devices in float64 with the same
+operations in the same order (WVP products summed left to right, the same projection and
+clip-plane formulas, cuts computed from the inside vertex). So the set of pixels a primitive
+covers is identical on both devices — d3d9emu.compare checks exactly that. Colours, on the
+other hand, are float64 here and float32 in C: they may differ in the last bit of 8, which
+is what the comparison measures.
+"""
+from . import pipeline
 
 
 class RefBackend:
-    """Placeholder until the reference pipeline lands: every draw is refused."""
+    """The draw path of a D3DDEVTYPE_REF device: takes the struct d3d9emu_draw the device built
+    and renders it with the reference pipeline into the device's render target and depth."""
 
     def __init__(self, device):
         self.device = device
 
     def draw(self, desc):
-        from .._ffi import lib
-        return lib.E_NOTIMPL
+        """Draw desc (cffi ``struct d3d9emu_draw *``). Returns an HRESULT; on an index outside
+        the vertex buffers, fills the device's error record and draws nothing."""
+        return pipeline.draw(self.device, desc)
 
     def process_vertices(self, desc, count, out):
-        from .._ffi import lib
-        return lib.E_NOTIMPL
+        """Vertex stage results of ``count`` vertices into out ((count, 12) float32: screen
+        x, y, z, rhw, diffuse rgba, specular rgba), as d3d9emu_process_vertices does."""
+        return pipeline.process_vertices(self.device, desc, count, out)

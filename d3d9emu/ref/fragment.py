@@ -1,0 +1,190 @@
+"""Fragment operations: from a primitive's fragments to pixels in the render target and depth.
+
+For the fragments of one primitive (distinct pixels, so they can be processed together):
+
+1. **Colour.** diffuse from the interpolated varyings (or the lighting equation per pixel);
+   with D3DRS_SPECULARENABLE the specular rgb is added (spec §2.8; no textures, no fog).
+2. **Depth test** (D3DRS_ZENABLE with a depth surface bound): z is clamped to [0, 1] and, for
+   the unorm formats, quantised to d = floor(z (2^n - 1) + 1/2) — D16, D24 (bits 31..8 of
+   D24S8 / D24X8; the low byte, the stencil, is kept), D32; D32F_LOCKABLE stores the float32.
+   The fragment passes if ``d ZFUNC stored``.
+3. **Alpha test** (D3DRS_ALPHATESTENABLE): round-half-even(sat(alpha) 255) ALPHAFUNC
+   (ALPHAREF & 0xFF), as DXVK compares (spec §2.5).
+4. **Depth write** (D3DRS_ZWRITEENABLE) for fragments that passed both tests.
+5. **Blend** (D3DRS_ALPHABLENDENABLE, spec §2.6): out = S Fs (op) D Fd, with S the colour
+   clamped to [0, 1] and D the stored pixel (alpha 1 on an X8R8G8B8 target); MIN and MAX ignore
+   the factors; D3DRS_SEPARATEALPHABLENDENABLE gives alpha its own factors and operation.
+6. **Write**: each channel to 8 bits as floor(sat(c) 255 + 1/2) (NaN -> 0), only the channels
+   D3DRS_COLORWRITEENABLE allows; an X8R8G8B8 target gets 0xFF in its unused byte.
+
+Values outside the D3D9 enumerations behave like the C device: an unknown compare function
+passes, an unknown blend factor is ONE and an unknown blend operation is ADD.
+"""
+import numpy as np
+
+from .._ffi import lib
+from .lighting import sat
+
+
+def compare(func, a, b):
+    """a FUNC b for a D3DCMPFUNC, elementwise."""
+    if func == lib.D3DCMP_NEVER:
+        return np.zeros(np.broadcast(a, b).shape, bool)
+    if func == lib.D3DCMP_LESS:
+        return a < b
+    if func == lib.D3DCMP_EQUAL:
+        return a == b
+    if func == lib.D3DCMP_LESSEQUAL:
+        return a <= b
+    if func == lib.D3DCMP_GREATER:
+        return a > b
+    if func == lib.D3DCMP_NOTEQUAL:
+        return a != b
+    if func == lib.D3DCMP_GREATEREQUAL:
+        return a >= b
+    return np.ones(np.broadcast(a, b).shape, bool)         # ALWAYS (and anything unknown)
+
+
+def blend_factor(f, src, dst, constant):
+    """The (m, 4) factor of a D3DBLEND for source and destination colours (m, 4)."""
+    one = np.ones_like(src)
+    if f == lib.D3DBLEND_ZERO:
+        return np.zeros_like(src)
+    if f == lib.D3DBLEND_SRCCOLOR:
+        return src
+    if f == lib.D3DBLEND_INVSRCCOLOR:
+        return 1.0 - src
+    if f == lib.D3DBLEND_SRCALPHA:
+        return src[:, 3:4] * one
+    if f == lib.D3DBLEND_INVSRCALPHA:
+        return (1.0 - src[:, 3:4]) * one
+    if f == lib.D3DBLEND_DESTALPHA:
+        return dst[:, 3:4] * one
+    if f == lib.D3DBLEND_INVDESTALPHA:
+        return (1.0 - dst[:, 3:4]) * one
+    if f == lib.D3DBLEND_DESTCOLOR:
+        return dst
+    if f == lib.D3DBLEND_INVDESTCOLOR:
+        return 1.0 - dst
+    if f == lib.D3DBLEND_SRCALPHASAT:
+        x = np.minimum(src[:, 3:4], 1.0 - dst[:, 3:4])
+        return np.concatenate([x, x, x, np.ones_like(x)], axis=1)
+    if f == lib.D3DBLEND_BLENDFACTOR:
+        return constant * one
+    if f == lib.D3DBLEND_INVBLENDFACTOR:
+        return (1.0 - constant) * one
+    return one                                              # ONE (and anything unknown)
+
+
+def blend_op(op, s, fs, d, fd):
+    if op == lib.D3DBLENDOP_SUBTRACT:
+        return s * fs - d * fd
+    if op == lib.D3DBLENDOP_REVSUBTRACT:
+        return d * fd - s * fs
+    if op == lib.D3DBLENDOP_MIN:
+        return np.minimum(s, d)
+    if op == lib.D3DBLENDOP_MAX:
+        return np.maximum(s, d)
+    return s * fs + d * fd                                  # ADD
+
+
+def to_unorm8(c):
+    """floor(sat(c) 255 + 1/2) as uint32."""
+    return np.floor(sat(c) * 255.0 + 0.5).astype(np.uint32)
+
+
+def unpack_argb(p):
+    """A8R8G8B8 pixels (m,) -> (m, 4) floats (r, g, b, a)."""
+    p = p.astype(np.uint32)
+    return np.stack([(p >> 16) & 0xFF, (p >> 8) & 0xFF, p & 0xFF, (p >> 24) & 0xFF], axis=1) / 255.0
+
+
+class Target:
+    """The render target and depth surface a draw writes into (numpy views of their pixels)."""
+
+    def __init__(self, device):
+        self.color = device._render_target.pixels()
+        self.depth = device._depth.pixels() if device._depth is not None else None
+
+
+def depth_values(state, z):
+    """Clamped depth -> the value stored in the depth buffer's format (and compared)."""
+    z = np.clip(z, 0.0, 1.0)
+    bits = state.depth_bits
+    if bits == 0:
+        return z.astype(np.float32)
+    return np.floor(z * float((1 << bits) - 1) + 0.5).astype(np.uint64)
+
+
+def write_fragments(state, target, shader, frags):
+    """Run the fragment operations for one primitive's Fragments."""
+    x0, y0, x1, y1 = state.rect
+    inside = (frags.x >= x0) & (frags.x < x1) & (frags.y >= y0) & (frags.y < y1)
+    if not inside.all():
+        frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside])
+    if len(frags) == 0:
+        return
+    x, y = frags.x, frags.y
+
+    # 1. colour
+    with np.errstate(invalid="ignore", over="ignore"):
+        diffuse, specular = shader.colors(np.asarray(frags.vary))
+        color = np.array(diffuse, np.float64)
+        if state.specular:
+            color[:, :3] += specular[:, :3]
+
+    # 2. depth test
+    keep = np.ones(len(x), bool)
+    if state.ztest:
+        d = depth_values(state, frags.z)
+        stored = target.depth[y, x]
+        if state.depth_bits == 24:
+            stored = stored >> 8
+        stored = stored.astype(np.float32 if state.depth_bits == 0 else np.uint64)
+        keep &= compare(state.zfunc, d, stored)
+
+    # 3. alpha test
+    if state.alphatest:
+        a8 = np.rint(sat(color[:, 3]) * 255.0)          # numpy rint rounds half to even
+        keep &= compare(state.alphafunc, a8, float(state.alpharef))
+
+    if not keep.any():
+        return
+    x, y, color = x[keep], y[keep], color[keep]
+
+    # 4. depth write
+    if state.zwrite:
+        d = d[keep]
+        if state.depth_bits == 24:
+            old = target.depth[y, x]
+            target.depth[y, x] = (d.astype(np.uint32) << np.uint32(8)) | (old & np.uint32(0xFF))
+        else:
+            target.depth[y, x] = d.astype(target.depth.dtype)
+
+    # 5. blend
+    old = target.color[y, x]
+    if state.blend:
+        src = sat(color)
+        dst = unpack_argb(old)
+        if not state.target_has_alpha:
+            dst[:, 3] = 1.0
+        fs, fd, op = state.blend_rgb
+        fsa, fda, opa = state.blend_alpha
+        k = state.blend_factor
+        out = np.empty_like(src)
+        out[:, :3] = blend_op(op, src, blend_factor(fs, src, dst, k), dst, blend_factor(fd, src, dst, k))[:, :3]
+        out[:, 3] = blend_op(opa, src, blend_factor(fsa, src, dst, k), dst, blend_factor(fda, src, dst, k))[:, 3]
+    else:
+        out = color
+
+    # 6. colour write
+    r, g, b = to_unorm8(out[:, 0]), to_unorm8(out[:, 1]), to_unorm8(out[:, 2])
+    a = to_unorm8(out[:, 3]) if state.target_has_alpha else np.full(len(x), 0xFF, np.uint32)
+    new = (a << 24) | (r << 16) | (g << 8) | b
+    keep_bits = 0
+    for flag, bits in ((lib.D3DCOLORWRITEENABLE_RED, 0x00FF0000), (lib.D3DCOLORWRITEENABLE_GREEN, 0x0000FF00),
+                       (lib.D3DCOLORWRITEENABLE_BLUE, 0x000000FF), (lib.D3DCOLORWRITEENABLE_ALPHA, 0xFF000000)):
+        if not state.write_mask & flag:
+            keep_bits |= bits
+    keep_bits = np.uint32(keep_bits)
+    target.color[y, x] = (new & ~keep_bits) | (old & keep_bits)

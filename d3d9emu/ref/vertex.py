@@ -1,0 +1,147 @@
+"""The vertex stage: transform to clip space, clip codes, projection, and per-vertex colours.
+
+For each vertex of the draw this computes, in float64:
+
+* its clip-space position. A transformed vertex goes through WVP (state.py)::
+
+      clip_j = x m[0][j] + y m[1][j] + z m[2][j] + w m[3][j]      (summed left to right)
+
+  A pre-transformed (XYZRHW) vertex already holds screen x, y, depth z and rhw = 1/w (rhw 0 is
+  read as 1, as Wine and DXVK do, spec §6.5); its clip position is rebuilt from the viewport,
+  ``(((x - vx) 2/vw - 1) cw, (1 - (y - vy) 2/vh) cw, z cw, cw)`` with cw = 1/rhw, only so it can
+  be clipped like any other vertex. It keeps its own x, y exactly, is never lit, and
+  sz = float32(MinZ + z (MaxZ - MinZ));
+* its clip code (clip.py);
+* for a vertex inside the clip volume, its screen position (``project``);
+* its *varyings*, the numbers the rasterizer interpolates: the diffuse and specular colours
+  (Gouraud and flat shading), or, for per-pixel lighting (D3DSHADE_PHONG), what the lighting
+  equation needs — camera-space position and normal and the four material colours.
+  ``Shader.colors`` turns interpolated varyings into the fragment's diffuse and specular.
+"""
+import numpy as np
+
+from .. import _ffi
+from . import lighting
+from .clip import INVALID, clip_codes
+
+lib = _ffi.lib
+
+
+def project(state, clip):
+    """Clip coordinates (..., 4) -> screen sx, sy (float64), sz, rhw (float64 holding float32).
+
+    sx = vx + (1 + x/w) vw/2, sy = vy + (1 - y/w) vh/2 (screen y grows downward),
+    sz = MinZ + (z/w) (MaxZ - MinZ) rounded to float32, rhw = 1/w rounded to float32."""
+    x, y, z, w = clip[..., 0], clip[..., 1], clip[..., 2], clip[..., 3]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        sx = state.vx + (1.0 + x / w) * (state.vw * 0.5)
+        sy = state.vy + (1.0 - y / w) * (state.vh * 0.5)
+        sz = np.float32(state.minz + (z / w) * (state.maxz - state.minz)).astype(np.float64)
+        rhw = np.float32(1.0 / w).astype(np.float64)
+    return sx, sy, sz, rhw
+
+
+class Vertices:
+    """The transformed vertices of a draw (arrays over the vertex run).
+
+    clip (n, 4); code (n,); sx, sy, sz, rhw (n,) — meaningful where code == 0, and always for
+    pre-transformed vertices; psize (n,) float32 values; vary (n, k) varyings."""
+
+
+class Shader:
+    """What the rasterizer interpolates, and how a fragment gets its colours from it."""
+
+    def __init__(self, state, inputs):
+        self.state = state
+        self.inputs = inputs
+        self.params = lighting.LightingParams(state) if state.lit else None
+        self.per_pixel = state.phong
+
+    # --- per vertex
+    def camera_space(self):
+        """Camera-space position V = (x, y, z, w) x World x View and normal N = n x
+        invT(World x View) (normalised when D3DRS_NORMALIZENORMALS; None without a normal)."""
+        st, inp = self.state, self.inputs
+        p = inp.position.astype(np.float64)
+        wv = st.wv
+        V = np.stack([p[:, 0] * wv[0, j] + p[:, 1] * wv[1, j] + p[:, 2] * wv[2, j] + p[:, 3] * wv[3, j]
+                      for j in range(3)], axis=1)
+        N = None
+        if inp.normal is not None:
+            n = inp.normal.astype(np.float64)
+            m = st.normal_matrix
+            with np.errstate(invalid="ignore", over="ignore"):
+                N = np.stack([n[:, 0] * m[0, j] + n[:, 1] * m[1, j] + n[:, 2] * m[2, j] for j in range(3)], axis=1)
+                if self.params.normalize:
+                    N = lighting.normalize(N)
+        return V, N
+
+    def vertex_varyings(self):
+        """(n, k) float64 varyings of the draw's vertices."""
+        st, inp = self.state, self.inputs
+        n = inp.n
+        if not st.lit:
+            # Lighting off or pre-transformed: the vertex colours, else white and black (§3.6).
+            diffuse = inp.color0 if inp.color0 is not None else np.ones((n, 4), np.float32)
+            specular = inp.color1 if inp.color1 is not None else np.zeros((n, 4), np.float32)
+            return np.concatenate([diffuse, specular], axis=1).astype(np.float64)
+        V, N = self.camera_space()
+        Cd, Ca, Cs, Ce = lighting.material_sources(st, inp)
+        if self.per_pixel:
+            normal = N if N is not None else np.zeros((n, 3))
+            return np.concatenate([V, normal, Cd, Ca, Cs, Ce], axis=1)
+        diffuse, specular = lighting.light(self.params, V, N, Cd, Ca, Cs, Ce)
+        return np.concatenate([diffuse, specular], axis=1)
+
+    def vertex_colors(self):
+        """(diffuse, specular) per vertex, (n, 4) each — what ProcessVertices reports. Under
+        per-pixel lighting this is the same equation evaluated at the vertices."""
+        if self.per_pixel:
+            vary = self.vertex_varyings()
+            return self.colors(vary)
+        vary = self.vertex_varyings()
+        return vary[:, 0:4], vary[:, 4:8]
+
+    # --- per fragment
+    def colors(self, vary):
+        """Interpolated varyings (m, k) -> (diffuse (m, 4), specular (m, 4)) of the fragments."""
+        if not self.per_pixel:
+            return vary[:, 0:4], vary[:, 4:8]
+        V, N = vary[:, 0:3], vary[:, 3:6]
+        if self.inputs.normal is None:
+            N = None
+        elif self.params.normalize:
+            N = lighting.normalize(N)
+        Cd, Ca, Cs, Ce = vary[:, 6:10], vary[:, 10:14], vary[:, 14:18], vary[:, 18:22]
+        return lighting.light(self.params, V, N, Cd, Ca, Cs, Ce)
+
+
+def process(state, inputs):
+    """Run the vertex stage over the fetched inputs. Returns (Vertices, Shader)."""
+    v = Vertices()
+    q = inputs.position.astype(np.float64)          # the float32 inputs, exactly
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        if state.pretransformed:
+            rhw = np.where(w == 0.0, 1.0, w)
+            cw = 1.0 / rhw
+            v.clip = np.stack([((x - state.vx) * 2.0 / state.vw - 1.0) * cw,
+                               (1.0 - (y - state.vy) * 2.0 / state.vh) * cw,
+                               z * cw,
+                               cw], axis=1)
+            v.code = np.where(np.isfinite(q).all(axis=1), clip_codes(state, v.clip), INVALID)
+            v.sx, v.sy = x, y
+            v.sz = np.float32(state.minz + z * (state.maxz - state.minz)).astype(np.float64)
+            v.rhw = np.float32(rhw).astype(np.float64)
+        else:
+            m = state.wvp
+            v.clip = np.stack([x * m[0, j] + y * m[1, j] + z * m[2, j] + w * m[3, j] for j in range(4)], axis=1)
+            v.code = clip_codes(state, v.clip)
+            v.sx, v.sy, v.sz, v.rhw = project(state, v.clip)
+    if inputs.psize is not None:
+        v.psize = inputs.psize.astype(np.float64)
+    else:
+        v.psize = np.full(inputs.n, state.point_size)
+    shader = Shader(state, inputs)
+    v.vary = shader.vertex_varyings()
+    return v, shader
