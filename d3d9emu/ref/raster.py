@@ -22,10 +22,10 @@ device agree pixel for pixel:
   X - 256 s/2 <= 256 i < X + 256 s/2 (half-size snapped too), and likewise for j.
 
 Interpolation is perspective-correct, in float64, from the snapped positions. The barycentric
-weight of vertex k at a pixel is the edge function of the opposite edge divided by A — exact
-integers divided once. Depth is affine in screen space (z/w is linear on the screen); the
-varyings use 1/w: value = sum(l_k a_k rhw_k) / sum(l_k rhw_k), which reduces to the affine
-sum(l_k a_k) when the three rhw are equal (and is then computed that way).
+weight l_k of vertex k at a pixel is the edge function of the opposite edge divided by A —
+exact integers divided once. Depth is affine in screen space (z/w is linear on the screen);
+the varyings are weighted by 1/w, m_k = l_k rhw_k / sum(l rhw), which is the affine l_k when
+the three rhw are equal (and is then computed that way). See ``interpolate``.
 """
 import numpy as np
 
@@ -105,13 +105,20 @@ def triangle_coverage(X, Y, rect):
 
 def interpolate(weights, values, rhw):
     """Perspective-correct interpolation of per-vertex values (3, k) at pixels with the given
-    barycentric weights (m, 3); rhw (3,) are the vertices' 1/w."""
+    barycentric weights (m, 3); rhw (3,) are the vertices' 1/w.
+
+    Written relative to vertex 0, value = a0 + m1 (a1 - a0) + m2 (a2 - a0), so that a value
+    equal at the three vertices comes out exactly equal everywhere (a depth of exactly 0.5 is
+    a rounding tie of D24: noise of 1e-17 would decide it). The weights m are the screen
+    barycentrics l, corrected for perspective, m_k = l_k rhw_k / sum(l rhw) — or l itself when
+    the three rhw are equal."""
     if rhw[0] == rhw[1] == rhw[2]:
-        return weights[:, 0:1] * values[0] + weights[:, 1:2] * values[1] + weights[:, 2:3] * values[2]
-    w = weights[:, 0] * rhw[0] + weights[:, 1] * rhw[1] + weights[:, 2] * rhw[2]
-    num = (weights[:, 0:1] * (values[0] * rhw[0]) + weights[:, 1:2] * (values[1] * rhw[1])
-           + weights[:, 2:3] * (values[2] * rhw[2]))
-    return num / w[:, None]
+        m1, m2 = weights[:, 1], weights[:, 2]
+    else:
+        lw = weights * rhw
+        total = lw[:, 0] + lw[:, 1] + lw[:, 2]
+        m1, m2 = lw[:, 1] / total, lw[:, 2] / total
+    return values[0] + m1[:, None] * (values[1] - values[0]) + m2[:, None] * (values[2] - values[0])
 
 
 def triangle_fragments(state, v, flat_vary=None):
@@ -125,7 +132,8 @@ def triangle_fragments(state, v, flat_vary=None):
         X = [X[0], X[2], X[1]]
         Y = [Y[0], Y[2], Y[1]]
     i, j, weights = triangle_coverage(X, Y, state.rect)
-    z = weights[:, 0] * v[0].sz + weights[:, 1] * v[1].sz + weights[:, 2] * v[2].sz
+    # depth is affine on the screen (z/w is linear in screen space)
+    z = interpolate(weights, np.array([[p.sz] for p in v]), np.ones(3))[:, 0]
     if flat_vary is not None:
         vary = np.broadcast_to(flat_vary, (len(i), len(flat_vary)))
     else:

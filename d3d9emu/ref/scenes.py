@@ -197,25 +197,30 @@ def docs_fill_rule():
 
 @hard
 def slivers():
-    """Slivers: area below 1e-3 px^2 before snapping, at random and along pixel-centre rows."""
+    """Slivers of area below 1e-3 px^2: random long ones, short ones from pixel centres that snap
+    one sub-pixel unit thick (the fill rule decides), and nearly collinear 3D ones."""
     rng = np.random.default_rng(11)
     tris = []
-    for k in range(60):
+    for k in range(60):                                    # long: 0.5 |ab| h < 1e-3
         a = rng.uniform(-4, 68, 2)
         b = a + rng.uniform(-40, 40, 2)
-        t = rng.uniform(0.1, 0.9)
         length = float(np.hypot(*(b - a)))
-        h = rng.uniform(0.0, 2e-3 / max(length, 1e-3))     # 0.5 * length * h < 1e-3
+        h = rng.uniform(0.0, 2e-3 / max(length, 1e-3))
         nrm = np.array([-(b - a)[1], (b - a)[0]]) / max(length, 1e-9)
-        c = a + t * (b - a) + h * nrm
-        if k % 3 == 0:                                     # along a row of pixel centres
-            y = float(rng.integers(2, 60))
-            a[1] = b[1] = y
-            c[1] = y + rng.choice([-1, 1]) * rng.uniform(0, 2e-3 / max(length, 1e-3))
+        c = a + rng.uniform(0.1, 0.9) * (b - a) + h * nrm
         z = rng.uniform(0.1, 0.9)
         tris.append([(a[0], a[1], z, 1.0), (b[0], b[1], z, 1.0), (c[0], c[1], z, 1.0)])
-    # a transformed version: slivers through a perspective camera
-    xs = []
+    dirs = [(1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1), (2, 1), (1, -2)]
+    for k in range(80):                                    # short, through a pixel centre
+        p = rng.integers(2, 62, 2).astype(float)
+        d = np.array(dirs[k % len(dirs)], float)
+        d = d / np.hypot(*d) * rng.uniform(0.2, 0.5)
+        side = 1.0 if k % 2 else -1.0
+        off = side * np.array([-d[1], d[0]]) / np.hypot(*d) * (0.6 / 256.0)
+        a, b = p - 0.5 * d, p + 0.5 * d                   # the centre p is on the edge a-b
+        c = p + off                                       # area <= 0.5 * 0.5 * 0.0024 < 1e-3
+        tris.append([(a[0], a[1], 0.5, 1.0), (b[0], b[1], 0.5, 1.0), (c[0], c[1], 0.5, 1.0)])
+    xs = []                                                # 3D: the third corner 1e-5 off the line
     for k in range(30):
         p = rng.uniform(-1.5, 1.5, 3)
         q = p + rng.uniform(-1.5, 1.5, 3)
@@ -237,7 +242,15 @@ def subpixel_triangles():
         if k % 2:
             c = np.round(c) + rng.uniform(-0.3, 0.3, 2)    # near a pixel centre
         pts = c + rng.uniform(-0.5, 0.5, (3, 2)) * rng.uniform(0.05, 1.0)
+        if k % 4 == 3:
+            pts[0] = np.round(pts[0])                      # a corner exactly on a pixel centre
         tris.append([(p[0], p[1], 0.5, 1.0) for p in pts])
+    for k in range(64):                                    # an edge exactly through a centre
+        c = np.array([4 + 8 * (k % 8), 4 + 8 * (k // 8)], float)
+        ang = k * 0.7
+        d = np.array([math.cos(ang), math.sin(ang)]) * 0.4
+        e = np.array([-d[1], d[0]]) * rng.uniform(0.2, 1.0)
+        tris.append([(*(c - d), 0.5, 1.0), (*(c + d), 0.5, 1.0), (*(c + 0.3 * d + e), 0.5, 1.0)])
     return Scene("subpixel_triangles", [tl_triangles(tris, calls=[NO_CULL])])
 
 
@@ -351,7 +364,7 @@ def nan_inf_positions():
 def nan_inf_normals_colours():
     """NaN and Inf in normals (lit) and in float colours (unlit FLOAT4 COLOR0): never NaN pixels."""
     nan, inf = float("nan"), float("inf")
-    normals = [(0, 0, -1), (nan, 0, -1), (inf, 0, -1), (0, -inf, 0), (nan, nan, nan), (1e30, 0, -1e30)]
+    normals = [(0, 0, -1), (nan, 0, -1), (inf, 0, -1), (0, -inf, 0), (nan, nan, nan), (inf, inf, -inf)]
     vs = []
     for k, n in enumerate(normals):
         x0 = -1.0 + k / 3.0
@@ -609,14 +622,39 @@ def eight_lights_material():
 
 @hard
 def light_range_boundary():
-    """Point lights whose Range passes exactly through grid vertices (lit at d == Range)."""
-    # light at (0, 0, -1) in world space (view: camera at z=-3 looking +z, so camera space differs
-    # only by a translation); grid vertices at x, y in {-1, -2/3, ..}: d = sqrt(x^2 + y^2 + 1)
+    """Point lights whose Range ends exactly on grid vertices (lit at d == Range, exact in
+    float32 and float64)."""
+    # Camera space is world space moved by (0, 0, 3). Light 0 sits 0.75 in front of the corner
+    # (-1, -1): the vertices (0, -1) and (-1, 0) are at d = sqrt(1 + 0.5625) = 1.25 = Range.
+    # Light 1 at (1, 1, -0.75): (1, 0) and (0, 1) likewise; (1/3, 1) etc. are not exact.
+    ls = [light(lib.D3DLIGHT_POINT, (1, 0.5, 0.2, 1), (1, 1, 1, 1), (0.2, 0.2, 0.2, 1), position=(-1, -1, -0.75),
+                range_=1.25, att=(1, 0, 0)),
+          light(lib.D3DLIGHT_POINT, (0.2, 0.5, 1, 1), (1, 1, 1, 1), (0.1, 0.1, 0.3, 1), position=(1, 1, -0.75),
+                range_=1.25, att=(0.5, 0.5, 0))]
+    return _lit_scene("light_range_boundary", ls, MAT, n=2, normals="flat")
+
+
+@hard
+def light_range_rounding():
+    """A Range that vertices reach exactly in float32 but not in float64 (documented difference)."""
+    # d = sqrt(2) at the vertices (+-1, 0): float32 rounds it to float32(sqrt(2)) = Range (lit),
+    # float64 keeps it just above (unlit). Both are right to their precision.
     ls = [light(lib.D3DLIGHT_POINT, (1, 0.5, 0.2, 1), (1, 1, 1, 1), (0.2, 0.2, 0.2, 1), position=(0, 0, -1),
-                range_=float(np.float32(math.sqrt(2.0))), att=(1, 0, 0)),
-          light(lib.D3DLIGHT_POINT, (0.2, 0.5, 1, 1), (1, 1, 1, 1), (0.1, 0.1, 0.3, 1), position=(1, 1, 0),
-                range_=1.0, att=(0.5, 0.5, 0))]
-    return _lit_scene("light_range_boundary", ls, MAT, n=6, normals="flat")
+                range_=float(np.float32(math.sqrt(2.0))), att=(1, 0, 0))]
+    return _lit_scene("light_range_rounding", ls, MAT, n=6, normals="flat", tolerance=255,
+                      note="d = sqrt(2) equals Range in float32 (HAL: lit) but exceeds it in float64 (REF: unlit)")
+
+
+@hard
+def huge_normals():
+    """Normals of length 1e30 with NORMALIZENORMALS (documented difference: float32 overflow)."""
+    ls = [light(lib.D3DLIGHT_DIRECTIONAL, (1, 1, 1, 1), (1, 1, 1, 1), (0.2, 0.2, 0.2, 1), direction=(0.3, -0.2, 1))]
+    vs = records(XYZN, [(-1, -1, 0, 1e30, 0, -1e30), (-1, 1, 0, 0, 1e30, -1e30), (1, 1, 0, 0, 0, -1e30),
+                        (-1, -1, 0, 1e30, 0, -1e30), (1, 1, 0, 0, 0, -1e30), (1, -1, 0, 1e19, 1e19, -1e19)])
+    calls = [NO_CULL, ("SetMaterial", MAT), rs(lib.D3DRS_NORMALIZENORMALS, 1)] + lights_calls(ls) + camera(eye=(0, 0, -3))
+    return Scene("huge_normals", [Draw(lib.D3DPT_TRIANGLELIST, 2, vs, XYZN_FVF, calls=calls)], tolerance=255,
+                 note="|n|^2 overflows float32 for |n| > 1.8e19: HAL normalises to 0 (only ambient light), "
+                      "REF in float64 to the unit normal")
 
 
 @hard
