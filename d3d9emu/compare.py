@@ -105,10 +105,10 @@ class Scene:
 
 class Frame:
     """What a render gives back: rgba (H, W, 4) uint8, depth (H, W) raw stored values or None,
-    and the seconds the draws took."""
+    the seconds the draws took, and (REF only) the reference device's counters."""
 
-    def __init__(self, rgba, depth, seconds):
-        self.rgba, self.depth, self.seconds = rgba, depth, seconds
+    def __init__(self, rgba, depth, seconds, stats=None):
+        self.rgba, self.depth, self.seconds, self.stats = rgba, depth, seconds, stats
 
 
 def create_device(devtype, width, height, fmt=lib.D3DFMT_X8R8G8B8, depth=lib.D3DFMT_D24S8):
@@ -192,7 +192,8 @@ def render(scene, devtype, generic=False):
     depth = None
     if scene.depth is not None:
         depth = dev.GetDepthStencilSurface().pixels().copy()
-    return Frame(rgba, depth, seconds)
+    stats = dict(dev._backend.stats) if dev.is_reference else None
+    return Frame(rgba, depth, seconds, stats)
 
 
 # ------------------------------------------------------------------------------------ coverage
@@ -280,7 +281,7 @@ class Comparison:
     def as_dict(self):
         keys = ["name", "coverage_mismatches", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
-                "hal_seconds", "ref_seconds"]
+                "hal_seconds", "ref_seconds", "ref_bad_cuts"]
         return {k: getattr(self, k, None) for k in keys}
 
     @property
@@ -348,6 +349,8 @@ def compare_scene(scene, generic=False, images=False):
     ref_ids, ref_counts = coverage_maps(ref_cov.rgba)
     mismatch = (hal_ids != ref_ids) | (hal_counts != ref_counts)
     c.coverage_mismatches = int(mismatch.sum())
+    # clipped primitives REF dropped for a cut without a usable position (ref/pipeline.usable_cut)
+    c.ref_bad_cuts = ref.stats["bad_cuts"] + ref_cov.stats["bad_cuts"]
     c.covered_pixels = int((ref_counts > 0).sum())
     c.ref_counts, c.hal_counts = ref_counts, hal_counts
     if images:

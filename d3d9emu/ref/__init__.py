@@ -37,11 +37,15 @@ class RefBackend:
 
     def __init__(self, device):
         self.device = device
+        #: counters since creation: draws, vertices, triangles (assembled), triangles_clipped,
+        #: fragments (reaching the fragment stage), bad_cuts (clipped primitives dropped because
+        #: a cut had no usable screen position, see pipeline.usable_cut)
+        self.stats = pipeline.new_stats()
 
     def draw(self, desc):
         """Draw desc (cffi ``struct d3d9emu_draw *``). Returns an HRESULT; on an index outside
         the vertex buffers, fills the device's error record and draws nothing."""
-        return pipeline.draw(self.device, desc)
+        return pipeline.draw(self.device, desc, self.stats)
 
     def process_vertices(self, desc, count, out):
         """Vertex stage results of ``count`` vertices into out ((count, 12) float32: screen

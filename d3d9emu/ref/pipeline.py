@@ -29,7 +29,7 @@ from . import clip as clipping
 from .fetch import Inputs
 from .fragment import Target, write_fragments
 from .raster import ScreenVertex, line_fragments, point_fragments, signed_area, snap, triangle_fragments
-from .state import DrawState
+from .state import GUARD_BAND, DrawState
 from .vertex import process, project
 
 _VERTICES_PER = {
@@ -82,17 +82,32 @@ def assemble(primitive_type, count):
     return k[:, None]                                       # POINTLIST
 
 
+def usable_cut(p):
+    """Whether a vertex made by clipping has a usable screen position.
+
+    A cut lies on a clip plane, so it projects inside the guard band (+-16384 pixels) up to
+    rounding. Two things break that: a cut landing on w == 0 — an edge through the clip-space
+    origin, where every plane meets (a vertex and its negation), or in + t (out - in)
+    cancelling to 0 when the ends' w differ enormously (1e30 against 1) — and, from the same
+    cancellation, a cut projecting far outside the guard band. Either way the corner has no
+    meaningful position (and its snapped coordinates would overflow 64-bit edge functions),
+    so the primitive is dropped: cuts must be finite and within twice the guard band."""
+    limit = 2.0 * GUARD_BAND
+    return bool(abs(p.sx) <= limit and abs(p.sy) <= limit)       # False for NaN too
+
+
 class _Draw:
     """The per-draw context the primitive functions share."""
 
-    def __init__(self, state, verts, shader, target):
-        self.state, self.v, self.shader, self.target = state, verts, shader, target
+    def __init__(self, state, verts, shader, target, stats):
+        self.state, self.v, self.shader, self.target, self.stats = state, verts, shader, target, stats
 
     def screen(self, i):
         v = self.v
         return ScreenVertex(v.sx[i], v.sy[i], v.sz[i], v.rhw[i], v.vary[i])
 
     def emit(self, frags):
+        self.stats["fragments"] += len(frags)
         write_fragments(self.state, self.target, self.shader, frags)
 
     def culled(self, area):
@@ -133,6 +148,9 @@ class _Draw:
                 a = at(t0)
             if t1 < 1.0:
                 b = at(t1)
+            if not (usable_cut(a) and usable_cut(b)):
+                self.stats["bad_cuts"] += 1
+                return
         self.emit(line_fragments(st, a, b, flat_vary))
 
     # ---------------------------------------------------------------- triangles
@@ -149,6 +167,7 @@ class _Draw:
     def triangle(self, tri):
         v, st = self.v, self.state
         codes = [int(v.code[i]) for i in tri]
+        self.stats["triangles"] += 1
         if (codes[0] | codes[1] | codes[2]) & clipping.INVALID:
             return
         if codes[0] & codes[1] & codes[2]:
@@ -165,6 +184,7 @@ class _Draw:
                 self.outline(tri)
             return
         # Clip, project the new corners, and draw the polygon as a fan.
+        self.stats["triangles_clipped"] += 1
         poly = [clipping.ClipVertex(v.clip[i], v.vary[i], self.screen(i)) for i in tri]
         poly = clipping.clip_polygon(st, poly, codes[0] | codes[1] | codes[2])
         if len(poly) < 3:
@@ -172,8 +192,10 @@ class _Draw:
         corners = []
         for c in poly:
             if c.screen is None:
-                sx, sy, sz, rhw = project(st, c.clip)
-                c.screen = ScreenVertex(sx, sy, sz, rhw, c.vary)
+                c.screen = ScreenVertex(*project(st, c.clip), c.vary)
+                if not usable_cut(c.screen):
+                    self.stats["bad_cuts"] += 1
+                    return
             corners.append(c.screen)
         X = [snap(p.sx) for p in corners]
         Y = [snap(p.sy) for p in corners]
@@ -202,8 +224,16 @@ def _prepare(device, desc, numbers):
     return state, verts, shader, numbers - first
 
 
-def draw(device, desc):
-    """Draw desc (struct d3d9emu_draw) into the device's targets. Returns an HRESULT."""
+def new_stats():
+    """Counters of a reference device, as RefBackend.stats keeps them."""
+    return {"draws": 0, "vertices": 0, "triangles": 0, "triangles_clipped": 0, "fragments": 0,
+            "bad_cuts": 0}
+
+
+def draw(device, desc, stats=None):
+    """Draw desc (struct d3d9emu_draw) into the device's targets. Returns an HRESULT.
+    stats: a dict of counters (new_stats) to update."""
+    stats = stats if stats is not None else new_stats()
     err = device._err
     err.index_position = -1
     err.vertex = -1
@@ -218,7 +248,9 @@ def draw(device, desc):
     if numbers is None:
         return lib.D3DERR_INVALIDCALL
     state, verts, shader, local = _prepare(device, desc, numbers)
-    ctx = _Draw(state, verts, shader, Target(device))
+    ctx = _Draw(state, verts, shader, Target(device), stats)
+    stats["draws"] += 1
+    stats["vertices"] += len(verts.code)
     prims = local[assemble(desc.primitive_type, desc.primitive_count)]
     ptype = desc.primitive_type
     for prim in prims.tolist():

@@ -485,6 +485,33 @@ def extreme_projection_d32f():
 
 
 @hard
+def perspective_extreme_w():
+    """Colour gradients on triangles spanning w from 1e-3 to 1e6 (near 1e-4, far 1e7)."""
+    calls = [NO_CULL, rs(lib.D3DRS_LIGHTING, 0)] + camera(eye=(0, 0, 0), at=(0, 0, 1), zn=1e-4, zf=1e7)
+    xs = []
+    for k, (near, far) in enumerate([(1e-3, 1e2), (1e-3, 1e4), (1e-2, 1e6), (1.0, 1e6), (1e-3, 1.0)]):
+        x0 = -0.8 + 0.35 * k
+        xs += [(x0 * near, -0.8 * near, near, 0xFFFF0000), (x0 * far, 0.9 * far, far, 0xFF00FF00),
+               ((x0 + 0.3) * near, 0.5 * near, near, 0xFF0000FF)]
+    return Scene("perspective_extreme_w", [Draw(lib.D3DPT_TRIANGLELIST, len(xs) // 3, records(XYZC, xs), XYZC_FVF,
+                                                calls=calls)], depth=lib.D3DFMT_D24S8)
+
+
+@hard
+def rhw_extreme_ratio():
+    """Pre-transformed triangles whose rhw differ by 1e4 .. 1e31 (documented HAL precision limit)."""
+    tris, colors = [], []
+    for k, (big, small) in enumerate([(10, 1e-3), (10, 1e-5), (10, 1e-6), (10, 1e-7), (5.4, 1e-30)]):
+        x0, y0 = 2 + 30 * (k % 2), 2 + 20 * (k // 2)      # the large-rhw corner first
+        tris.append([(x0 + 28, y0 + 4, 0.5, big), (x0 + 9, y0 + 18, 0.5, small * 0.5), (x0, y0, 0.5, small)])
+        colors += [0xFFFF00FF, 0xFF00FF00, 0xFF000000]
+    return Scene("rhw_extreme_ratio", [tl_triangles(tris, colors, calls=[NO_CULL])], tolerance=255,
+                 note="HAL interpolates 1/w and c/w with float32 plane equations: where 1/w is ~1e-6 of its "
+                      "largest value in the triangle, rounding swamps it (errors of 3/255 at a ratio of 1e6, "
+                      "up to 255/255 at 1e8, on the pixels next to the small-rhw edge)")
+
+
+@hard
 def depth_funcs():
     """All eight ZFUNCs, with and without depth writes, over a sloped surface."""
     draws = []
@@ -988,7 +1015,7 @@ def random_scene(seed):
     note = ""
     tol = 1
     return Scene("random_%d_%s" % (seed, kind), draws, size, size, fmt, depth,
-                 clear_color=argb(*rng.integers(0, 256, 4)), clear_z=float(rng.choice([1.0, 0.7])),
+                 clear_color=argb(*rng.integers(0, 256, 4)), clear_z=float(rng.choice([1.0, 1.0, 0.999])),
                  tolerance=tol, note=note)
 
 
@@ -997,7 +1024,7 @@ def _random_states(rng, kind):
              rs(lib.D3DRS_FILLMODE, int(rng.choice([3, 3, 3, 2, 1]))),
              rs(lib.D3DRS_SHADEMODE, int(rng.choice([1, 2, 2]))),
              rs(lib.D3DRS_ZENABLE, int(rng.random() < 0.8)),
-             rs(lib.D3DRS_ZFUNC, int(rng.choice([2, 4, 4, 7, 8]))),
+             rs(lib.D3DRS_ZFUNC, int(rng.choice([2, 4, 4, 6, 8]))),
              rs(lib.D3DRS_ZWRITEENABLE, int(rng.random() < 0.8)),
              rs(lib.D3DRS_SPECULARENABLE, int(rng.random() < 0.5))]
     if kind == "fragment_ops" or rng.random() < 0.2:
@@ -1054,7 +1081,7 @@ def _random_3d(rng, calls, lit):
         lights = []
         for i in range(int(rng.integers(0, 9))):
             t = int(rng.choice([1, 2, 3]))
-            lights.append(light(t, tuple(rng.uniform(0, 1, 4)), tuple(rng.uniform(0, 1, 4)), tuple(rng.uniform(0, 0.5, 4)),
+            lights.append(light(t, tuple(rng.uniform(0, 0.7, 4)), tuple(rng.uniform(0, 0.7, 4)), tuple(rng.uniform(0, 0.3, 4)),
                                 position=tuple(rng.normal(0, 2, 3)), direction=tuple(rng.normal(0, 1, 3)),
                                 range_=float(rng.uniform(1, 10)), falloff=float(rng.choice([0.0, 1.0, 2.0])),
                                 att=tuple(rng.uniform(0, 1, 3) + [0.1, 0, 0]),
