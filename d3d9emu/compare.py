@@ -124,18 +124,6 @@ def create_device(devtype, width, height, fmt=lib.D3DFMT_X8R8G8B8, depth=lib.D3D
     return d3d.CreateDevice(lib.D3DADAPTER_DEFAULT, devtype, None, lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING, pp)
 
 
-def _set_transform(dev, which, m):
-    """dev.SetTransform, with a workaround for the front end's SetTransform of WORLD / VIEW /
-    PROJECTION, which at the time of writing raises TypeError (it hands cffi's memmove a struct
-    instead of its address): then the matrix is stored where the setter would have put it."""
-    try:
-        dev.SetTransform(which, m)
-    except TypeError:
-        from ._ffi import ffi
-        field = {lib.D3DTS_WORLD: "world", lib.D3DTS_VIEW: "view", lib.D3DTS_PROJECTION: "projection"}[which]
-        ffi.memmove(ffi.addressof(dev._state, field), np.ascontiguousarray(m, np.float32), 64)
-
-
 def replay(dev, scene):
     """Clear and issue the scene's draws on dev."""
     flags = lib.D3DCLEAR_TARGET | (lib.D3DCLEAR_ZBUFFER if scene.depth is not None else 0)
@@ -145,10 +133,7 @@ def replay(dev, scene):
     dev.BeginScene()
     for d in scene.draws:
         for name, *args in d.calls:
-            if name == "SetTransform":
-                _set_transform(dev, *args)
-            else:
-                getattr(dev, name)(*args)
+            getattr(dev, name)(*args)
         if d.elements is not None:
             dev.SetVertexDeclaration(dev.CreateVertexDeclaration(list(d.elements) + [D3DDECL_END()]))
         else:
