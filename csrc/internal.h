@@ -22,14 +22,15 @@
 #define VARY_DIFFUSE 0
 #define VARY_SPECULAR 4
 
-/* Clip-code bits: which plane of the clip volume a vertex is outside of. */
-#define CLIP_NEAR 0x01    /* z < 0 */
-#define CLIP_FAR 0x02     /* z > w */
-#define CLIP_LEFT 0x04    /* beyond the guard band, x */
-#define CLIP_RIGHT 0x08
-#define CLIP_BOTTOM 0x10  /* beyond the guard band, y */
-#define CLIP_TOP 0x20
-#define CLIP_W 0x40       /* w below the smallest positive w */
+/* Clip-code bits: which plane of the clip volume a vertex is outside of. The w plane comes
+ * first: a cut made at tiny w must still be bounded by the guard-band planes that follow. */
+#define CLIP_W 0x01       /* w below the smallest positive w */
+#define CLIP_NEAR 0x02    /* z < 0 */
+#define CLIP_FAR 0x04     /* z > w */
+#define CLIP_LEFT 0x08    /* beyond the guard band, x */
+#define CLIP_RIGHT 0x10
+#define CLIP_BOTTOM 0x20  /* beyond the guard band, y */
+#define CLIP_TOP 0x40
 #define CLIP_PLANES 7
 #define CLIP_INVALID 0x80 /* NaN or infinite: primitives using it are dropped */
 
@@ -73,6 +74,37 @@ struct frag_state {
     int specular;               /* add the specular varying */
 };
 
+/* A light prepared for one draw, in camera space. */
+struct prepared_light {
+    int type;
+    float diffuse[4], specular[4], ambient[4];
+    float pos[3];      /* point, spot */
+    float dir[3];      /* unit; directional: toward the light; spot: the spot axis */
+    float range, falloff, att0, att1, att2;
+    float cos_theta, cos_phi;   /* of the half angles */
+};
+
+enum { MAT_DIFFUSE, MAT_AMBIENT, MAT_SPECULAR, MAT_EMISSIVE };
+
+/* Everything the lighting equation reads, prepared once per draw (light.c). */
+struct lighting {
+    int nl;
+    struct prepared_light lights[D3D9EMU_MAX_LIGHTS];
+    int has_normal, normalize, specular, local_viewer;
+    float power;
+    float ga[4];                 /* D3DRS_AMBIENT */
+    float material[4][4];        /* MAT_* colours of the D3DMATERIAL9 */
+    int source[4];               /* per MAT_*: 0 the material, 1 vertex colour 0, 2 colour 1 */
+    int uses_color[2];
+};
+
+/* Varyings of D3DSHADE_PHONG: camera-space position, normal and its length, then the vertex
+ * colours the material sources read (at derived.phong_c0 / phong_c1, or -1). */
+#define PHONG_V 0
+#define PHONG_N 3
+#define PHONG_NLEN 6
+#define PHONG_COLORS 7
+
 /* Derived per draw. */
 struct derived {
     double wvp[4][4];
@@ -84,6 +116,9 @@ struct derived {
     int rx0, ry0, rx1, ry1;      /* raster rectangle, half-open */
     int nv;                      /* varyings per vertex */
     int lit;
+    int phong;                   /* per-pixel lighting (D3DSHADE_PHONG with lighting on) */
+    int phong_c0, phong_c1;
+    struct lighting lighting;
     int cull;                    /* D3DCULL_* */
     int fill;                    /* D3DFILL_* */
     int last_pixel;
@@ -140,8 +175,13 @@ void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl);
 void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n);
 
 /* light.c */
+void lighting_prepare(struct context *ctx, const struct d3d9emu_vdecl *decl);
+void light_point(const struct lighting *L, const float V[3], const float N[3], const float *c0,
+                 const float *c1, float out_d[4], float out_s[4]);
 void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n,
                     float *vary, int nv);
+void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n, float *vary, int nv);
+void phong_pixel(const struct derived *d, const float *p, float out[4]);
 
 /* clip.c */
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);
@@ -183,13 +223,13 @@ static inline void project_vertex(const struct derived *d, struct pvert *p)
 static inline double plane_distance(const struct derived *d, int i, const double c[4])
 {
     switch (i) {
-    case 0: return c[2];                     /* near: z >= 0 */
-    case 1: return c[3] - c[2];              /* far: z <= w */
-    case 2: return c[0] - d->gb_xlo * c[3];
-    case 3: return d->gb_xhi * c[3] - c[0];
-    case 4: return c[1] - d->gb_ylo * c[3];
-    case 5: return d->gb_yhi * c[3] - c[1];
-    default: return c[3] - W_EPSILON;        /* w > 0 */
+    case 0: return c[3] - W_EPSILON;         /* w > 0 */
+    case 1: return c[2];                     /* near: z >= 0 */
+    case 2: return c[3] - c[2];              /* far: z <= w */
+    case 3: return c[0] - d->gb_xlo * c[3];
+    case 4: return d->gb_xhi * c[3] - c[0];
+    case 5: return c[1] - d->gb_ylo * c[3];
+    default: return d->gb_yhi * c[3] - c[1];
     }
 }
 
@@ -202,10 +242,18 @@ static inline uint32_t clip_code(const struct derived *d, const double c[4])
     return code;
 }
 
-/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. */
+/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. Written as comparisons
+ * (not fminf/fmaxf, which become library calls without -ffinite-math-only) so it vectorises. */
 static inline float sat(float x)
 {
-    return fminf(fmaxf(x, 0.0f), 1.0f);
+    x = x > 0.0f ? x : 0.0f;
+    return x < 1.0f ? x : 1.0f;
+}
+
+static inline double sat_d(double x)
+{
+    x = x > 0.0 ? x : 0.0;
+    return x < 1.0 ? x : 1.0;
 }
 
 static inline float state_float(const struct d3d9emu_state *s, int rs)
@@ -213,6 +261,14 @@ static inline float state_float(const struct d3d9emu_state *s, int rs)
     float f;
     memcpy(&f, &s->rs[rs], 4);
     return f;
+}
+
+/* Screen positions setup accepts: the guard band, with room for rounding. Anything else
+ * (which clipping should never produce) is dropped rather than overflow the fixed point. */
+static inline int screen_ok(double sx, double sy)
+{
+    const double lim = 2.0 * D3D9EMU_GUARD_BAND;
+    return fabs(sx) <= lim && fabs(sy) <= lim;   /* false for NaN */
 }
 
 static inline int64_t snap(double s)
