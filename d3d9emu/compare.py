@@ -3,12 +3,14 @@
     python -m d3d9emu.compare                     # every hard case, a table on stdout
     python -m d3d9emu.compare fan_1000 slivers    # some of them
     python -m d3d9emu.compare --random 20 --seed 1 --out /tmp/cmp   # random scenes, with images
+    python -m d3d9emu.compare --samples           # the programs in samples/, captured
     python -m d3d9emu.compare --list
 
 A **scene** (``Scene``) is data: a frame size and formats, a clear, and a list of ``Draw``
 records — vertex bytes with their FVF or declaration, optional indices, the primitive type,
 and the device calls (SetRenderState, SetTransform, SetLight, ...) to make before the draw.
 ``render`` replays it on a fresh device of either type, through the public API only.
+``capture`` turns any program (the samples) into such a scene by recording its draws.
 
 What is compared
 ----------------
@@ -105,7 +107,7 @@ class Scene:
 
 class Frame:
     """What a render gives back: rgba (H, W, 4) uint8, depth (H, W) raw stored values or None,
-    the seconds the draws took, and (REF only) the reference device's counters."""
+    the seconds the draws took, and the device's counters (``dev.stats``; REF adds bad_cuts)."""
 
     def __init__(self, rgba, depth, seconds, stats=None):
         self.rgba, self.depth, self.seconds, self.stats = rgba, depth, seconds, stats
@@ -125,11 +127,12 @@ def create_device(devtype, width, height, fmt=lib.D3DFMT_X8R8G8B8, depth=lib.D3D
 
 
 def replay(dev, scene):
-    """Clear and issue the scene's draws on dev."""
+    """Clear (unless scene.clear_color is None) and issue the scene's draws on dev."""
     flags = lib.D3DCLEAR_TARGET | (lib.D3DCLEAR_ZBUFFER if scene.depth is not None else 0)
     if scene.depth == lib.D3DFMT_D24S8:
         flags |= lib.D3DCLEAR_STENCIL
-    dev.Clear(0, None, flags, scene.clear_color, scene.clear_z, 0)
+    if scene.clear_color is not None:
+        dev.Clear(0, None, flags, scene.clear_color, scene.clear_z, 0)
     dev.BeginScene()
     for d in scene.draws:
         for name, *args in d.calls:
@@ -177,7 +180,9 @@ def render(scene, devtype, generic=False):
     depth = None
     if scene.depth is not None:
         depth = dev.GetDepthStencilSurface().pixels().copy()
-    stats = dict(dev._backend.stats) if dev.is_reference else None
+    stats = dev.stats
+    if dev.is_reference:
+        stats["bad_cuts"] = dev._backend.stats["bad_cuts"]
     return Frame(rgba, depth, seconds, stats)
 
 
@@ -244,10 +249,132 @@ def coverage_scene(scene):
         elements.append((0, offset, lib.D3DDECLTYPE_D3DCOLOR, 0, lib.D3DDECLUSAGE_COLOR, 0))
         kind = (lib.D3DPT_TRIANGLELIST if d.primitive in _TRIANGLES else
                 lib.D3DPT_LINELIST if d.primitive in _LINES else lib.D3DPT_POINTLIST)
-        calls = list(d.calls) + [("SetRenderState", s, v) for s, v in COVERAGE_STATES]
+        # A Clear between draws (captured programs) clears the coverage too, to 0.
+        calls = [c if c[0] != "Clear" else c[:4] + (0,) + c[5:] for c in d.calls]
+        calls += [("SetRenderState", s, v) for s, v in COVERAGE_STATES]
         draws.append(Draw(kind, m, out, elements=elements, calls=calls))
     return Scene(scene.name + "/coverage", draws, scene.width, scene.height, lib.D3DFMT_A8R8G8B8,
                  scene.depth, clear_color=0, clear_z=1.0)
+
+
+# ------------------------------------------------------------------------------------ capture
+def capture(run, name):
+    """Run ``run()`` — any program that creates one device and draws with it, such as a
+    sample's main — and return its draws as a Scene that replays them on either device type.
+
+    While ``run`` executes, IDirect3DDevice9's draw submission and Clear are hooked (the class
+    is restored afterwards). Each draw is recorded with the complete device state it used (all
+    render states, the three transforms, viewport, scissor, material, the active lights) and
+    its vertices normalised to one stream: every input the fixed-function pipeline reads is
+    stored as the float32 values the vertex fetch produced (FLOAT4, FLOAT1 for PSIZE), so both
+    devices read exactly what they read in the original program. Only the last device's draws
+    into its first back buffer are kept."""
+    from .device import IDirect3DDevice9
+    from .ref.fetch import Inputs
+    from .ref.pipeline import vertex_count
+    from .types import D3DLIGHT9, D3DMATERIAL9, D3DVIEWPORT9, RECT
+    from ._ffi import ffi
+    record = {"device": None, "items": []}
+    original_submit, original_clear = IDirect3DDevice9._submit, IDirect3DDevice9.Clear
+
+    def begin(dev):
+        if record["device"] is not dev:
+            record["device"], record["items"] = dev, []
+        return dev._render_target is dev._back_buffers[0]
+
+    def clear(dev, Count, pRects, Flags, Color, Z, Stencil):
+        if begin(dev):
+            record["items"].append(("Clear", Count, pRects, Flags, int(Color) & 0xFFFFFFFF, Z, Stencil))
+        return original_clear(dev, Count, pRects, Flags, Color, Z, Stencil)
+
+    def submit(dev):
+        if begin(dev):
+            record["items"].append(_recorded_draw(dev, dev._desc))
+        return original_submit(dev)
+
+    def _recorded_draw(dev, desc):
+        st = dev._state
+        n = vertex_count(desc.primitive_type, desc.primitive_count)
+        if desc.index_size:
+            raw = np.frombuffer(ffi.buffer(desc.indices, n * desc.index_size), "<u2" if desc.index_size == 2 else "<u4")
+            numbers = int(desc.base_vertex) + raw.astype(np.int64)
+        else:
+            numbers = int(desc.first_vertex) + np.arange(n, dtype=np.int64)
+        first = int(numbers.min())
+        inputs = Inputs(desc, first, int(numbers.max()) - first + 1)
+        decl = desc.decl
+        usage = lib.D3DDECLUSAGE_POSITIONT if decl.pretransformed else lib.D3DDECLUSAGE_POSITION
+        columns = [("position", 4, usage, 0), ("normal", 4, lib.D3DDECLUSAGE_NORMAL, 0),
+                   ("psize", 1, lib.D3DDECLUSAGE_PSIZE, 0), ("color0", 4, lib.D3DDECLUSAGE_COLOR, 0),
+                   ("color1", 4, lib.D3DDECLUSAGE_COLOR, 1)]
+        fields, elements, offset = [], [], 0
+        for attr, width, use, index in columns:
+            if getattr(inputs, attr) is not None:
+                fields.append((attr, "<f4", width) if width > 1 else (attr, "<f4"))
+                elements.append((0, offset, lib.D3DDECLTYPE_FLOAT4 if width == 4 else lib.D3DDECLTYPE_FLOAT1, 0, use, index))
+                offset += 4 * width
+        verts = np.zeros(inputs.n, fields)
+        for attr, *_ in columns:
+            if getattr(inputs, attr) is not None:
+                verts[attr] = getattr(inputs, attr)
+        calls = [("SetRenderState", i, int(st.rs[i])) for i in range(256) if lib.d3d9emu_render_state_known(i)]
+        for which, field in ((lib.D3DTS_WORLD, "world"), (lib.D3DTS_VIEW, "view"), (lib.D3DTS_PROJECTION, "projection")):
+            m = np.array([[getattr(st, field).m[i][j] for j in range(4)] for i in range(4)], np.float32)
+            calls.append(("SetTransform", which, m))
+        vp = D3DVIEWPORT9()
+        ffi.memmove(vp, ffi.addressof(st, "viewport"), ctypes.sizeof(vp))
+        sc = RECT()
+        ffi.memmove(sc, ffi.addressof(st, "scissor"), ctypes.sizeof(sc))
+        mat = D3DMATERIAL9()
+        ffi.memmove(mat, ffi.addressof(st, "material"), ctypes.sizeof(mat))
+        calls += [("SetViewport", vp), ("SetScissorRect", sc), ("SetMaterial", mat)]
+        for k in range(lib.D3D9EMU_MAX_LIGHTS):
+            if k < st.num_lights:
+                light = D3DLIGHT9()
+                ffi.memmove(light, ffi.addressof(st.lights, k), ctypes.sizeof(light))
+                calls += [("SetLight", k, light), ("LightEnable", k, True)]
+            else:
+                calls.append(("LightEnable", k, False))
+        indices = (numbers - first).astype(np.uint32) if desc.index_size else None
+        return Draw(desc.primitive_type, desc.primitive_count, verts, elements=elements, indices=indices,
+                    calls=calls)
+
+    IDirect3DDevice9._submit, IDirect3DDevice9.Clear = submit, clear
+    try:
+        run()
+    finally:
+        IDirect3DDevice9._submit, IDirect3DDevice9.Clear = original_submit, original_clear
+    dev = record["device"]
+    if dev is None:
+        raise ValueError("%s drew nothing" % name)
+    draws, pending = [], []
+    for item in record["items"]:
+        if isinstance(item, Draw):
+            item.calls = pending + item.calls
+            draws.append(item)
+            pending = []
+        else:
+            pending.append(item)
+    bb = dev._back_buffers[0]
+    depth = dev._auto_depth.format if dev._auto_depth is not None else None
+    return Scene(name, draws, bb.width, bb.height, bb.format, depth, clear_color=None)
+
+
+def sample_scene(name):
+    """A sample of samples/ (e.g. "color_cube") captured as a Scene (see ``capture``)."""
+    import importlib.util
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    spec = importlib.util.spec_from_file_location("sample_" + name, os.path.join(root, "samples", name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return capture(lambda: module.main(["--out", ""]), "sample_" + name)
+
+
+def sample_names():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    folder = os.path.join(root, "samples")
+    return sorted(f[:-3] for f in os.listdir(folder) if f.endswith(".py") and not f.startswith("_")) \
+        if os.path.isdir(folder) else []
 
 
 def coverage_maps(rgba):
@@ -257,6 +384,8 @@ def coverage_maps(rgba):
 
 
 # ------------------------------------------------------------------------------------ metrics
+COUNTERS = ("draws", "vertices", "triangles", "triangles_clipped", "triangles_rasterized", "fragments")
+
 class Comparison:
     """HAL against REF for one scene. Colour errors are in 1/255 steps (8-bit values)."""
 
@@ -266,7 +395,7 @@ class Comparison:
     def as_dict(self):
         keys = ["name", "coverage_mismatches", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
-                "hal_seconds", "ref_seconds", "ref_bad_cuts"]
+                "hal_seconds", "ref_seconds", "ref_bad_cuts", "counter_mismatches"]
         return {k: getattr(self, k, None) for k in keys}
 
     @property
@@ -275,8 +404,9 @@ class Comparison:
 
     @property
     def ok(self):
-        """Coverage identical, and colours within the scene's tolerance."""
-        return self.coverage_mismatches == 0 and self.max_channel_error <= self.tolerance
+        """Coverage and counters identical, and colours within the scene's tolerance."""
+        return (self.coverage_mismatches == 0 and not self.counter_mismatches
+                and self.max_channel_error <= self.tolerance)
 
 
 def color_metrics(a, b, channels=4):
@@ -336,6 +466,8 @@ def compare_scene(scene, generic=False, images=False):
     c.coverage_mismatches = int(mismatch.sum())
     # clipped primitives REF dropped for a cut without a usable position (ref/pipeline.usable_cut)
     c.ref_bad_cuts = ref.stats["bad_cuts"] + ref_cov.stats["bad_cuts"]
+    # Both devices count the same things: primitives assembled, clipped, rasterized, fragments.
+    c.counter_mismatches = {k: (hal.stats[k], ref.stats[k]) for k in COUNTERS if hal.stats[k] != ref.stats[k]}
     c.covered_pixels = int((ref_counts > 0).sum())
     c.ref_counts, c.hal_counts = ref_counts, hal_counts
     if images:
@@ -391,6 +523,7 @@ def main(argv=None):
     p.add_argument("names", nargs="*", help="hard cases to run (default: all)")
     p.add_argument("--list", action="store_true", help="list the hard cases and exit")
     p.add_argument("--random", type=int, default=0, metavar="N", help="also N random scenes")
+    p.add_argument("--samples", action="store_true", help="also the programs in samples/ (captured)")
     p.add_argument("--seed", type=int, default=0, help="first seed of the random scenes")
     p.add_argument("--generic", action="store_true", help="force the HAL's generic span functions")
     p.add_argument("--out", metavar="DIR", help="write HAL | REF | diff | coverage images here")
@@ -400,9 +533,11 @@ def main(argv=None):
         for name, (fn, doc) in scene_lib.HARD_CASES.items():
             print("%-28s %s" % (name, doc))
         return 0
-    names = a.names or (list(scene_lib.HARD_CASES) if not a.random else [])
-    todo = [scene_lib.hard_case(n) for n in names]
+    names = a.names or (list(scene_lib.HARD_CASES) if not (a.random or a.samples) else [])
+    todo = [sample_scene(n[7:]) if n.startswith("sample_") else scene_lib.hard_case(n) for n in names]
     todo += [scene_lib.random_scene(s) for s in range(a.seed, a.seed + a.random)]
+    if a.samples:
+        todo += [sample_scene(n) for n in sample_names()]
     if not a.json:
         print(HEADER)
     bad = 0

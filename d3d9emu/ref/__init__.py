@@ -38,14 +38,21 @@ class RefBackend:
     def __init__(self, device):
         self.device = device
         #: counters since creation: draws, vertices, triangles (assembled), triangles_clipped,
-        #: fragments (reaching the fragment stage), bad_cuts (clipped primitives dropped because
-        #: a cut had no usable screen position, see pipeline.usable_cut)
+        #: triangles_rasterized, fragments (reaching the depth test), and bad_cuts (clipped
+        #: primitives dropped because a cut had no usable screen position, pipeline.usable_cut)
         self.stats = pipeline.new_stats()
 
     def draw(self, desc):
         """Draw desc (cffi ``struct d3d9emu_draw *``). Returns an HRESULT; on an index outside
-        the vertex buffers, fills the device's error record and draws nothing."""
-        return pipeline.draw(self.device, desc, self.stats)
+        the vertex buffers, fills the device's error record and draws nothing. The counters
+        the C device would update are added to the device's ``stats`` too."""
+        before = dict(self.stats)
+        hr = pipeline.draw(self.device, desc, self.stats)
+        shared = self.device._stats
+        for name, value in self.stats.items():
+            if hasattr(shared, name):
+                setattr(shared, name, getattr(shared, name) + value - before[name])
+        return hr
 
     def process_vertices(self, desc, count, out):
         """Vertex stage results of ``count`` vertices into out ((count, 12) float32: screen

@@ -117,13 +117,15 @@ def depth_values(state, z):
 
 
 def write_fragments(state, target, shader, frags):
-    """Run the fragment operations for one primitive's Fragments."""
+    """Run the fragment operations for one primitive's Fragments. Returns how many fragments
+    were inside the raster rectangle (the ones that reach the depth test)."""
     x0, y0, x1, y1 = state.rect
     inside = (frags.x >= x0) & (frags.x < x1) & (frags.y >= y0) & (frags.y < y1)
     if not inside.all():
         frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside])
-    if len(frags) == 0:
-        return
+    count = len(frags)
+    if count == 0:
+        return 0
     x, y = frags.x, frags.y
 
     # 1. colour
@@ -149,7 +151,7 @@ def write_fragments(state, target, shader, frags):
         keep &= compare(state.alphafunc, a8, float(state.alpharef))
 
     if not keep.any():
-        return
+        return count
     x, y, color = x[keep], y[keep], color[keep]
 
     # 4. depth write
@@ -188,3 +190,4 @@ def write_fragments(state, target, shader, frags):
             keep_bits |= bits
     keep_bits = np.uint32(keep_bits)
     target.color[y, x] = (new & ~keep_bits) | (old & keep_bits)
+    return count

@@ -107,8 +107,14 @@ class _Draw:
         return ScreenVertex(v.sx[i], v.sy[i], v.sz[i], v.rhw[i], v.vary[i])
 
     def emit(self, frags):
-        self.stats["fragments"] += len(frags)
-        write_fragments(self.state, self.target, self.shader, frags)
+        self.stats["fragments"] += write_fragments(self.state, self.target, self.shader, frags)
+
+    def fill(self, corners, flat):
+        """Rasterize one triangle (culling already decided) and run its fragments."""
+        frags = triangle_fragments(self.state, corners, flat)
+        if frags is not None:
+            self.stats["triangles_rasterized"] += 1
+            self.emit(frags)
 
     def culled(self, area):
         """Whether a (snapped, signed) area is removed by D3DRS_CULLMODE; area 0 always is."""
@@ -179,7 +185,7 @@ class _Draw:
             if self.culled(area):
                 return
             if st.fill == lib.D3DFILL_SOLID:
-                self.emit(triangle_fragments(st, corners, flat))
+                self.fill(corners, flat)
             else:
                 self.outline(tri)
             return
@@ -210,7 +216,7 @@ class _Draw:
         for (a, b, c), area in zip(fan, areas):
             if area == 0 or (area > 0) != (total > 0):
                 continue                                    # a sliver snapping turned over
-            self.emit(triangle_fragments(st, [corners[a], corners[b], corners[c]], flat))
+            self.fill([corners[a], corners[b], corners[c]], flat)
 
 
 def _prepare(device, desc, numbers):
@@ -225,9 +231,10 @@ def _prepare(device, desc, numbers):
 
 
 def new_stats():
-    """Counters of a reference device, as RefBackend.stats keeps them."""
-    return {"draws": 0, "vertices": 0, "triangles": 0, "triangles_clipped": 0, "fragments": 0,
-            "bad_cuts": 0}
+    """Counters of a reference device, as RefBackend.stats keeps them: the C device's names
+    (struct d3d9emu_stats) with the same meaning, and bad_cuts (see usable_cut)."""
+    return {"draws": 0, "vertices": 0, "triangles": 0, "triangles_clipped": 0, "triangles_rasterized": 0,
+            "fragments": 0, "bad_cuts": 0}
 
 
 def draw(device, desc, stats=None):

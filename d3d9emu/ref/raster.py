@@ -74,7 +74,8 @@ def triangle_coverage(X, Y, rect):
     """Pixels covered by a clockwise snapped triangle (A > 0) inside rect = (x0, y0, x1, y1).
 
     Returns (i, j, weights): pixel columns and rows (int64 arrays) and the (m, 3) barycentric
-    weights of the three vertices at those pixel centres."""
+    weights of the three vertices at those pixel centres; None when no pixel centre of the
+    rectangle lies in the triangle's bounding box."""
     area = signed_area(X, Y)
     assert area > 0
     rx0, ry0, rx1, ry1 = rect
@@ -84,8 +85,7 @@ def triangle_coverage(X, Y, rect):
     j0 = max(ceil_div(min(Y), SUBPIXEL), ry0)
     j1 = min(max(Y) // SUBPIXEL, ry1 - 1)
     if i0 > i1 or j0 > j1:
-        empty = np.zeros(0, np.int64)
-        return empty, empty, np.zeros((0, 3))
+        return None
     jj, ii = np.mgrid[j0:j1 + 1, i0:i1 + 1]
     ii, jj = ii.ravel().astype(np.int64), jj.ravel().astype(np.int64)
     px, py = ii * SUBPIXEL, jj * SUBPIXEL
@@ -124,14 +124,18 @@ def interpolate(weights, values, rhw):
 def triangle_fragments(state, v, flat_vary=None):
     """Rasterize a triangle of three ScreenVertex, already known to be drawn (culling done by
     the caller, which also checks A != 0). flat_vary: the provoking vertex's varyings for
-    D3DSHADE_FLAT, else None. Returns Fragments."""
+    D3DSHADE_FLAT, else None. Returns Fragments, or None when the triangle's bounding box
+    holds no pixel centre of the raster rectangle."""
     X = [snap(p.sx) for p in v]
     Y = [snap(p.sy) for p in v]
     if signed_area(X, Y) < 0:                 # walk every triangle clockwise
         v = [v[0], v[2], v[1]]
         X = [X[0], X[2], X[1]]
         Y = [Y[0], Y[2], Y[1]]
-    i, j, weights = triangle_coverage(X, Y, state.rect)
+    covered = triangle_coverage(X, Y, state.rect)
+    if covered is None:
+        return None
+    i, j, weights = covered
     # depth is affine on the screen (z/w is linear in screen space)
     z = interpolate(weights, np.array([[p.sz] for p in v]), np.ones(3))[:, 0]
     if flat_vary is not None:

@@ -796,9 +796,24 @@ def overbright_clamp():
 
 @hard
 def phong_shading():
-    """D3DSHADE_PHONG: per-pixel lighting (REF). The HAL treats it as Gouraud for now."""
-    return _lit_scene("phong_shading", eight_lights_list()[:5], MAT, n=3, phong=True, tolerance=255,
-                      note="HAL has no per-pixel lighting yet: D3DSHADE_PHONG is drawn as Gouraud")
+    """D3DSHADE_PHONG: per-pixel lighting, five lights, a coarse bumpy grid (unit and non-unit normals)."""
+    return _lit_scene("phong_shading", eight_lights_list()[:5], MAT, n=3, phong=True)
+
+
+@hard
+def phong_variants():
+    """Phong with NORMALIZENORMALS, a non-local viewer, clipped triangles, wireframe and points."""
+    s = _lit_scene("phong_variants", eight_lights_list(), MAT, n=3, phong=True,
+                   extra=[rs(lib.D3DRS_NORMALIZENORMALS, 1), rs(lib.D3DRS_LOCALVIEWER, 0)])
+    base = s.draws[0]
+    more = [[transform(lib.D3DTS_WORLD, translation(0.3, 0.2, -2.2)), rs(lib.D3DRS_NORMALIZENORMALS, 0)],
+            [transform(lib.D3DTS_WORLD, scaling(0.5, 0.5, 1) @ translation(-0.5, 0.5, -0.5)),
+             rs(lib.D3DRS_FILLMODE, lib.D3DFILL_WIREFRAME)],
+            [transform(lib.D3DTS_WORLD, scaling(0.5, 0.5, 1) @ translation(0.5, -0.5, -0.5)),
+             rs(lib.D3DRS_FILLMODE, lib.D3DFILL_POINT), rs(lib.D3DRS_POINTSIZE, 3.0)]]
+    for calls in more:
+        s.draws.append(Draw(base.primitive, base.count, base.vertices, base.fvf, indices=base.indices, calls=calls))
+    return s
 
 
 @hard
@@ -1022,7 +1037,7 @@ def random_scene(seed):
 def _random_states(rng, kind):
     calls = [rs(lib.D3DRS_CULLMODE, int(rng.choice([1, 2, 3]))),
              rs(lib.D3DRS_FILLMODE, int(rng.choice([3, 3, 3, 2, 1]))),
-             rs(lib.D3DRS_SHADEMODE, int(rng.choice([1, 2, 2]))),
+             rs(lib.D3DRS_SHADEMODE, int(rng.choice([1, 2, 2, 3]))),
              rs(lib.D3DRS_ZENABLE, int(rng.random() < 0.8)),
              rs(lib.D3DRS_ZFUNC, int(rng.choice([2, 4, 4, 6, 8]))),
              rs(lib.D3DRS_ZWRITEENABLE, int(rng.random() < 0.8)),

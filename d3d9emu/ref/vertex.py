@@ -15,8 +15,15 @@ For each vertex of the draw this computes, in float64:
 * for a vertex inside the clip volume, its screen position (``project``);
 * its *varyings*, the numbers the rasterizer interpolates: the diffuse and specular colours
   (Gouraud and flat shading), or, for per-pixel lighting (D3DSHADE_PHONG), what the lighting
-  equation needs — camera-space position and normal and the four material colours.
-  ``Shader.colors`` turns interpolated varyings into the fragment's diffuse and specular.
+  equation needs — camera-space position V, normal N and its length |N|, and the four material
+  colours. ``Shader.colors`` turns interpolated varyings into the fragment's diffuse and
+  specular.
+
+D3DSHADE_PHONG (a d3d9emu extension: D3D9 drivers draw it as Gouraud) is defined so that a
+pixel at a vertex gets exactly that vertex's Gouraud colour: the interpolated normal is
+renormalised, then — without D3DRS_NORMALIZENORMALS — scaled back to the interpolated length,
+so non-unit normals scale the dot products as they do per vertex; with NORMALIZENORMALS it
+stays unit length. With lighting off (or pre-transformed vertices) PHONG is Gouraud.
 """
 import numpy as np
 
@@ -58,9 +65,10 @@ class Shader:
         self.per_pixel = state.phong
 
     # --- per vertex
-    def camera_space(self):
+    def camera_space(self, normalize=True):
         """Camera-space position V = (x, y, z, w) x World x View and normal N = n x
-        invT(World x View) (normalised when D3DRS_NORMALIZENORMALS; None without a normal)."""
+        invT(World x View) (normalised when D3DRS_NORMALIZENORMALS and ``normalize``; None
+        without a normal)."""
         st, inp = self.state, self.inputs
         p = inp.position.astype(np.float64)
         wv = st.wv
@@ -72,7 +80,7 @@ class Shader:
             m = st.normal_matrix
             with np.errstate(invalid="ignore", over="ignore"):
                 N = np.stack([n[:, 0] * m[0, j] + n[:, 1] * m[1, j] + n[:, 2] * m[2, j] for j in range(3)], axis=1)
-                if self.params.normalize:
+                if normalize and self.params.normalize:
                     N = lighting.normalize(N)
         return V, N
 
@@ -85,11 +93,13 @@ class Shader:
             diffuse = inp.color0 if inp.color0 is not None else np.ones((n, 4), np.float32)
             specular = inp.color1 if inp.color1 is not None else np.zeros((n, 4), np.float32)
             return np.concatenate([diffuse, specular], axis=1).astype(np.float64)
-        V, N = self.camera_space()
         Cd, Ca, Cs, Ce = lighting.material_sources(st, inp)
         if self.per_pixel:
-            normal = N if N is not None else np.zeros((n, 3))
-            return np.concatenate([V, normal, Cd, Ca, Cs, Ce], axis=1)
+            V, N = self.camera_space(normalize=False)
+            N = N if N is not None else np.zeros((n, 3))
+            length = np.sqrt(lighting.dot(N, N))[:, None]
+            return np.concatenate([V, N, length, Cd, Ca, Cs, Ce], axis=1)
+        V, N = self.camera_space()
         diffuse, specular = lighting.light(self.params, V, N, Cd, Ca, Cs, Ce)
         return np.concatenate([diffuse, specular], axis=1)
 
@@ -107,12 +117,14 @@ class Shader:
         """Interpolated varyings (m, k) -> (diffuse (m, 4), specular (m, 4)) of the fragments."""
         if not self.per_pixel:
             return vary[:, 0:4], vary[:, 4:8]
-        V, N = vary[:, 0:3], vary[:, 3:6]
+        V, N, length = vary[:, 0:3], vary[:, 3:6], vary[:, 6:7]
         if self.inputs.normal is None:
             N = None
         elif self.params.normalize:
             N = lighting.normalize(N)
-        Cd, Ca, Cs, Ce = vary[:, 6:10], vary[:, 10:14], vary[:, 14:18], vary[:, 18:22]
+        else:
+            N = lighting.normalize(N) * length
+        Cd, Ca, Cs, Ce = vary[:, 7:11], vary[:, 11:15], vary[:, 15:19], vary[:, 19:23]
         return lighting.light(self.params, V, N, Cd, Ca, Cs, Ce)
 
 

@@ -21,13 +21,14 @@ def test_hard_case(name):
     assert c.covered_pixels > 0, "the case draws nothing"
     assert c.coverage_mismatches == 0
     assert c.ref_bad_cuts == 0
+    assert not c.counter_mismatches, "primitives / fragments counted differently (HAL, REF)"
     assert c.max_channel_error <= scene.tolerance, "worst pixel (x, y, hal, ref): %r" % (c.worst,)
 
 
 def test_documented_differences_are_few_and_explained():
     # Only these cases may exceed 1/255, each for a stated reason; and each really does differ
     # (a documented difference that vanished should be reclassified).
-    assert DOCUMENTED == {"phong_shading", "light_range_rounding", "huge_normals", "rhw_extreme_ratio"}
+    assert DOCUMENTED == {"light_range_rounding", "huge_normals", "rhw_extreme_ratio"}
     for name in DOCUMENTED:
         scene = hard_case(name)
         assert scene.note

@@ -22,6 +22,7 @@ SEEDS = range(150)
 def test_random_scene(seed):
     c = compare_scene(random_scene(seed))
     assert c.coverage_mismatches == 0
+    assert not c.counter_mismatches
     assert c.max_channel_error <= 1, c.worst
 
 
