@@ -64,6 +64,9 @@ _LINES = (lib.D3DPT_LINELIST, lib.D3DPT_LINESTRIP)
 
 
 # ------------------------------------------------------------------------------------ scenes
+MAX_DIFFERING = 0.01
+
+
 class Draw:
     """One draw call and the device calls before it.
 
@@ -94,7 +97,9 @@ class Draw:
 class Scene:
     """A frame: size, formats, clear values and draws. ``tolerance`` is the largest per-channel
     colour error (in 1/255) the scene accepts between HAL and REF, and ``note`` says why when
-    it is more than 1."""
+    it is more than 1. A scene held to 1/255 also accepts at most ``MAX_DIFFERING`` of its
+    pixels differing at all: rounding at 8-bit boundaries touches a few pixels, a systematic
+    error (a factor off by 0.3 %) touches a fifth of them."""
 
     def __init__(self, name, draws, width=64, height=64, format=lib.D3DFMT_X8R8G8B8,
                  depth=lib.D3DFMT_D24S8, clear_color=0xFF202020, clear_z=1.0, tolerance=1, note="",
@@ -405,8 +410,10 @@ class Comparison:
     @property
     def ok(self):
         """Coverage and counters identical, and colours within the scene's tolerance."""
-        return (self.coverage_mismatches == 0 and not self.counter_mismatches
-                and self.max_channel_error <= self.tolerance)
+        colours = self.max_channel_error <= self.tolerance
+        if self.tolerance <= 1:
+            colours = colours and self.differing_share <= MAX_DIFFERING
+        return self.coverage_mismatches == 0 and not self.counter_mismatches and colours
 
 
 def color_metrics(a, b, channels=4):

@@ -20,7 +20,11 @@ polygon, the polygon's new corners are projected, and the polygon is drawn as a 
 first corner. Culling (D3DRS_CULLMODE) looks at the snapped signed area — for a clipped
 polygon at the sum of its fan triangles' areas, and fan triangles that snapping turned the
 other way round (slivers) are skipped. D3DFILL_WIREFRAME and D3DFILL_POINT draw the edges or
-corners of the original triangle once it has survived culling.
+corners of the original triangle once it has survived culling. A primitive whose cut has no
+usable screen position is dropped (``usable_cut``); RefBackend.stats counts them (bad_cuts).
+
+Lines are clipped parametrically (clip.clip_line) and drawn by raster.line_fragments; a point
+is drawn only when its vertex is inside the clip volume.
 """
 import numpy as np
 

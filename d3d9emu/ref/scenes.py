@@ -615,7 +615,19 @@ MATERIAL_ONLY = [rs(lib.D3DRS_DIFFUSEMATERIALSOURCE, lib.D3DMCS_MATERIAL),
                  rs(lib.D3DRS_SPECULARMATERIALSOURCE, lib.D3DMCS_MATERIAL)]
 
 
-def eight_lights_list():
+def eight_lights_list(scale=0.35):
+    """Eight lights of every type; colours scaled so that their sum stays mostly below 1."""
+    return [_scaled(l, scale) for l in _eight_lights()]
+
+
+def _scaled(l, k):
+    for field in ("Diffuse", "Specular", "Ambient"):
+        c = getattr(l, field)
+        setattr(l, field, (c.r * k, c.g * k, c.b * k, c.a))
+    return l
+
+
+def _eight_lights():
     return [
         light(lib.D3DLIGHT_DIRECTIONAL, (0.3, 0.2, 0.1, 1), (0.5, 0.5, 0.5, 1), (0.05, 0.05, 0.05, 1), direction=(0.2, -0.3, 1)),
         light(lib.D3DLIGHT_DIRECTIONAL, (0.1, 0.3, 0.2, 1), (0.2, 0.6, 0.2, 1), direction=(-1, 0.5, 0.5)),
@@ -687,7 +699,8 @@ def huge_normals():
 @hard
 def light_zero_attenuation():
     """All-zero attenuation factors (1/0 -> FLT_MAX) on a point and a spot light."""
-    ls = [light(lib.D3DLIGHT_POINT, (0.001, 0.0, 0.0, 1), (0.0, 0.0, 0.0, 1), (0.0, 0.0, 0.0, 1), position=(0.5, 0.5, -1),
+    ls = [light(lib.D3DLIGHT_DIRECTIONAL, (0.3, 0.3, 0.3, 1), (0.3, 0.3, 0.3, 1), direction=(0.1, 0.2, 1)),
+          light(lib.D3DLIGHT_POINT, (0.001, 0.0, 0.0, 1), (0.0, 0.0, 0.0, 1), (0.0, 0.0, 0.0, 1), position=(0.5, 0.5, -1),
                 range_=1.2, att=(0, 0, 0)),
           light(lib.D3DLIGHT_SPOT, (0.0, 0.0, 0.001, 1), (0, 0, 0, 0), position=(-0.5, 0, -2), direction=(0, 0, 1),
                 theta=0.2, phi=0.6, att=(0, 0, 0))]
@@ -728,8 +741,8 @@ def specular_viewers():
 @hard
 def material_sources():
     """Every material source: COLOR1, COLOR2, MATERIAL, with COLORVERTEX on and off, no specular colour."""
-    ls = [light(lib.D3DLIGHT_DIRECTIONAL, (0.8, 0.8, 0.8, 1), (1, 1, 1, 1), (0.3, 0.3, 0.3, 1), direction=(0.2, 0.1, 1)),
-          light(lib.D3DLIGHT_POINT, (0.5, 0.3, 0.1, 1), (0.6, 0.6, 0.2, 1), (0.1, 0.2, 0.1, 1), position=(0, 0, -1))]
+    ls = [light(lib.D3DLIGHT_DIRECTIONAL, (0.4, 0.4, 0.4, 1), (0.5, 0.5, 0.5, 1), (0.15, 0.15, 0.15, 1), direction=(0.2, 0.1, 1)),
+          light(lib.D3DLIGHT_POINT, (0.25, 0.15, 0.05, 1), (0.3, 0.3, 0.1, 1), (0.05, 0.1, 0.05, 1), position=(0, 0, -1))]
     s = _lit_scene("material_sources", ls, MAT, n=4)
     base = s.draws[0]
     S = [lib.D3DRS_DIFFUSEMATERIALSOURCE, lib.D3DRS_AMBIENTMATERIALSOURCE, lib.D3DRS_SPECULARMATERIALSOURCE,

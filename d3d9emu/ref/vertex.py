@@ -51,8 +51,14 @@ def project(state, clip):
 class Vertices:
     """The transformed vertices of a draw (arrays over the vertex run).
 
-    clip (n, 4); code (n,); sx, sy, sz, rhw (n,) — meaningful where code == 0, and always for
-    pre-transformed vertices; psize (n,) float32 values; vary (n, k) varyings."""
+    clip (n, 4) clip coordinates; code (n,) clip codes; sx, sy, sz, rhw (n,) the screen
+    position — meaningful where code == 0, and always for pre-transformed vertices; psize (n,)
+    point sizes (float32 values); vary (n, k) varyings."""
+
+    def __init__(self, clip, code, screen, psize, vary):
+        self.clip, self.code = clip, code
+        self.sx, self.sy, self.sz, self.rhw = screen
+        self.psize, self.vary = psize, vary
 
 
 class Shader:
@@ -130,30 +136,27 @@ class Shader:
 
 def process(state, inputs):
     """Run the vertex stage over the fetched inputs. Returns (Vertices, Shader)."""
-    v = Vertices()
     q = inputs.position.astype(np.float64)          # the float32 inputs, exactly
     x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         if state.pretransformed:
             rhw = np.where(w == 0.0, 1.0, w)
             cw = 1.0 / rhw
-            v.clip = np.stack([((x - state.vx) * 2.0 / state.vw - 1.0) * cw,
-                               (1.0 - (y - state.vy) * 2.0 / state.vh) * cw,
-                               z * cw,
-                               cw], axis=1)
-            v.code = np.where(np.isfinite(q).all(axis=1), clip_codes(state, v.clip), INVALID)
-            v.sx, v.sy = x, y
-            v.sz = np.float32(state.minz + z * (state.maxz - state.minz)).astype(np.float64)
-            v.rhw = np.float32(rhw).astype(np.float64)
+            clip = np.stack([((x - state.vx) * 2.0 / state.vw - 1.0) * cw,
+                             (1.0 - (y - state.vy) * 2.0 / state.vh) * cw,
+                             z * cw,
+                             cw], axis=1)
+            code = np.where(np.isfinite(q).all(axis=1), clip_codes(state, clip), INVALID)
+            sz = np.float32(state.minz + z * (state.maxz - state.minz)).astype(np.float64)
+            screen = (x, y, sz, np.float32(rhw).astype(np.float64))
         else:
             m = state.wvp
-            v.clip = np.stack([x * m[0, j] + y * m[1, j] + z * m[2, j] + w * m[3, j] for j in range(4)], axis=1)
-            v.code = clip_codes(state, v.clip)
-            v.sx, v.sy, v.sz, v.rhw = project(state, v.clip)
+            clip = np.stack([x * m[0, j] + y * m[1, j] + z * m[2, j] + w * m[3, j] for j in range(4)], axis=1)
+            code = clip_codes(state, clip)
+            screen = project(state, clip)
     if inputs.psize is not None:
-        v.psize = inputs.psize.astype(np.float64)
+        psize = inputs.psize.astype(np.float64)
     else:
-        v.psize = np.full(inputs.n, state.point_size)
+        psize = np.full(inputs.n, state.point_size)
     shader = Shader(state, inputs)
-    v.vary = shader.vertex_varyings()
-    return v, shader
+    return Vertices(clip, code, screen, psize, shader.vertex_varyings()), shader

@@ -82,7 +82,7 @@ def test_captured_samples_replay_exactly(name):
 def test_samples_hal_against_ref(name):
     c = compare_scene(sample_scene(name))
     assert c.covered_pixels > 0 and c.coverage_mismatches == 0 and not c.counter_mismatches
-    assert c.max_channel_error <= 1
+    assert c.max_channel_error <= 1 and c.differing_share <= compare.MAX_DIFFERING
 
 
 def test_command(capsys, tmp_path):
@@ -92,3 +92,20 @@ def test_command(capsys, tmp_path):
     assert (tmp_path / "docs_fill_rule.png").exists()
     assert compare.main(["--list"]) == 0
     assert "fan_1000" in capsys.readouterr().out
+
+
+def test_small_errors_in_ref_are_caught(monkeypatch):
+    # The comparison is sensitive: a diffuse material 0.3 % too bright in REF's lighting, or
+    # snapping one 1/256 pixel off, makes the hard cases fail.
+    from d3d9emu.ref import lighting, raster
+    from d3d9emu.ref.scenes import hard_case
+    assert compare_scene(hard_case("eight_lights")).ok
+    light = lighting.light
+    monkeypatch.setattr(lighting, "light", lambda p, V, N, Cd, Ca, Cs, Ce: light(p, V, N, Cd * 1.003, Ca, Cs, Ce))
+    assert not compare_scene(hard_case("eight_lights")).ok
+    monkeypatch.undo()
+    snap = raster.snap
+    monkeypatch.setattr(raster, "snap", lambda s: snap(s) + 1)
+    import d3d9emu.ref.pipeline as pipeline
+    monkeypatch.setattr(pipeline, "snap", raster.snap)
+    assert compare_scene(hard_case("grid_watertight_tl")).coverage_mismatches > 0

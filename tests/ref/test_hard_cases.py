@@ -8,7 +8,7 @@ difference. Every case must also draw something — a case that covers no pixel 
 import pytest
 
 from d3d9emu import D3DDEVTYPE_HAL
-from d3d9emu.compare import compare_scene, render
+from d3d9emu.compare import MAX_DIFFERING, compare_scene, render
 from d3d9emu.ref.scenes import HARD_CASES, hard_case
 
 DOCUMENTED = {name for name in HARD_CASES if hard_case(name).tolerance > 1}
@@ -23,6 +23,8 @@ def test_hard_case(name):
     assert c.ref_bad_cuts == 0
     assert not c.counter_mismatches, "primitives / fragments counted differently (HAL, REF)"
     assert c.max_channel_error <= scene.tolerance, "worst pixel (x, y, hal, ref): %r" % (c.worst,)
+    if scene.tolerance <= 1:
+        assert c.differing_share <= MAX_DIFFERING
 
 
 def test_documented_differences_are_few_and_explained():

@@ -12,7 +12,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from d3d9emu import *
-from d3d9emu.compare import Draw, Scene, compare_scene
+from d3d9emu.compare import MAX_DIFFERING, Draw, Scene, compare_scene
 from d3d9emu.ref.scenes import NO_CULL, TL, TL_FVF, XYZC, XYZC_FVF, random_scene, records, rs, transform
 
 SEEDS = range(150)
@@ -24,6 +24,7 @@ def test_random_scene(seed):
     assert c.coverage_mismatches == 0
     assert not c.counter_mismatches
     assert c.max_channel_error <= 1, c.worst
+    assert c.differing_share <= MAX_DIFFERING
 
 
 def test_random_scenes_draw_things():
