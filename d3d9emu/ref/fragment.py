@@ -108,8 +108,10 @@ class Target:
 
 
 def depth_values(state, z):
-    """Clamped depth -> the value stored in the depth buffer's format (and compared)."""
-    z = np.clip(z, 0.0, 1.0)
+    """Clamped depth -> the value stored in the depth buffer's format (and compared).
+    (A NaN depth cannot reach here — cuts and vertices inside the clip volume have finite
+    z/w — but it would clamp to 0, as in C.)"""
+    z = sat(z)
     bits = state.depth_bits
     if bits == 0:
         return z.astype(np.float32)

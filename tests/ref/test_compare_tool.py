@@ -11,7 +11,7 @@ from d3d9emu import *
 from d3d9emu import compare
 from d3d9emu.compare import (Draw, Scene, color_metrics, compare_scene, coverage_maps, coverage_scene, render,
                              sample_names, sample_scene)
-from d3d9emu.ref.scenes import NO_CULL, TL, TL_FVF, records, rs
+from d3d9emu.ref.scenes import TL, TL_FVF, records
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(__file__)), "golden"))
 from golden import render_sample  # noqa: E402
