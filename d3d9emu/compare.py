@@ -272,8 +272,9 @@ def capture(run, name):
     render states, the three transforms, viewport, scissor, material, the active lights) and
     its vertices normalised to one stream: every input the fixed-function pipeline reads is
     stored as the float32 values the vertex fetch produced (FLOAT4, FLOAT1 for PSIZE), so both
-    devices read exactly what they read in the original program. Only the last device's draws
-    into its first back buffer are kept."""
+    devices read exactly what they read in the original program; each Clear is replayed with
+    the viewport and scissor it ran with. Only the last device's draws into its first back
+    buffer are kept."""
     from .device import IDirect3DDevice9
     from .ref.fetch import Inputs
     from .ref.pipeline import vertex_count
@@ -289,8 +290,20 @@ def capture(run, name):
 
     def clear(dev, Count, pRects, Flags, Color, Z, Stencil):
         if begin(dev):
-            record["items"].append(("Clear", Count, pRects, Flags, int(Color) & 0xFFFFFFFF, Z, Stencil))
+            # Clear is limited to the viewport and (SCISSORTESTENABLE) the scissor rectangle
+            vp, sc = viewport_and_scissor(dev._state)
+            record["items"] += [("SetViewport", vp), ("SetScissorRect", sc),
+                                ("SetRenderState", lib.D3DRS_SCISSORTESTENABLE,
+                                 int(dev._state.rs[lib.D3DRS_SCISSORTESTENABLE])),
+                                ("Clear", Count, pRects, Flags, int(Color) & 0xFFFFFFFF, Z, Stencil)]
         return original_clear(dev, Count, pRects, Flags, Color, Z, Stencil)
+
+    def viewport_and_scissor(st):
+        vp = D3DVIEWPORT9()
+        ffi.memmove(vp, ffi.addressof(st, "viewport"), ctypes.sizeof(vp))
+        sc = RECT()
+        ffi.memmove(sc, ffi.addressof(st, "scissor"), ctypes.sizeof(sc))
+        return vp, sc
 
     def submit(dev):
         if begin(dev):
@@ -326,10 +339,7 @@ def capture(run, name):
         for which, field in ((lib.D3DTS_WORLD, "world"), (lib.D3DTS_VIEW, "view"), (lib.D3DTS_PROJECTION, "projection")):
             m = np.array([[getattr(st, field).m[i][j] for j in range(4)] for i in range(4)], np.float32)
             calls.append(("SetTransform", which, m))
-        vp = D3DVIEWPORT9()
-        ffi.memmove(vp, ffi.addressof(st, "viewport"), ctypes.sizeof(vp))
-        sc = RECT()
-        ffi.memmove(sc, ffi.addressof(st, "scissor"), ctypes.sizeof(sc))
+        vp, sc = viewport_and_scissor(st)
         mat = D3DMATERIAL9()
         ffi.memmove(mat, ffi.addressof(st, "material"), ctypes.sizeof(mat))
         calls += [("SetViewport", vp), ("SetScissorRect", sc), ("SetMaterial", mat)]
@@ -360,6 +370,7 @@ def capture(run, name):
             pending = []
         else:
             pending.append(item)
+    # (a Clear after the last draw is not replayed: the frame it leaves has no draws)
     bb = dev._back_buffers[0]
     depth = dev._auto_depth.format if dev._auto_depth is not None else None
     return Scene(name, draws, bb.width, bb.height, bb.format, depth, clear_color=None)

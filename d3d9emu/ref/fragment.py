@@ -1,6 +1,7 @@
 """Fragment operations: from a primitive's fragments to pixels in the render target and depth.
 
-For the fragments of one primitive (distinct pixels, so they can be processed together):
+For each fragment, in primitive order (``FragmentQueue`` explains how a whole draw's fragments
+are applied at once with the same result):
 
 1. **Colour.** diffuse from the interpolated varyings (or the lighting equation per pixel);
    with D3DRS_SPECULARENABLE the specular rgb is added (spec §2.8; no textures, no fog).
@@ -118,29 +119,76 @@ def depth_values(state, z):
     return np.floor(z * float((1 << bits) - 1) + 0.5).astype(np.uint64)
 
 
-def write_fragments(state, target, shader, frags):
-    """Run the fragment operations for one primitive's Fragments. Returns how many fragments
-    were inside the raster rectangle (the ones that reach the depth test)."""
-    x0, y0, x1, y1 = state.rect
-    inside = (frags.x >= x0) & (frags.x < x1) & (frags.y >= y0) & (frags.y < y1)
-    if not inside.all():
-        frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside])
-    count = len(frags)
-    if count == 0:
-        return 0
-    x, y = frags.x, frags.y
+class FragmentQueue:
+    """The fragments of a draw's primitives, in primitive order, applied to the target together.
 
-    # 1. colour
+    Fragment operations only interact through the pixel they read and write, so the order that
+    matters is, per pixel, the order of the primitives that covered it. ``flush`` therefore
+    computes every fragment's colour at once (shading is independent of the target), sorts the
+    fragments by pixel — stably, so each pixel keeps its primitives' order — and applies them
+    in *layers*: layer k holds the k-th fragment of every pixel, all at distinct pixels, and
+    sees the target as the layers before it left it. The result is exactly that of drawing the
+    primitives one after the other."""
+
+    LIMIT = 1 << 18            # fragments held before an early flush (memory stays bounded)
+
+    def __init__(self, state, target, shader):
+        self.state, self.target, self.shader = state, target, shader
+        self.parts, self.held = [], 0
+
+    def add(self, frags):
+        """Queue Fragments (in primitive order, each primitive's pixels distinct). Returns how
+        many are inside the raster rectangle — the ones that reach the depth test."""
+        x0, y0, x1, y1 = self.state.rect
+        inside = (frags.x >= x0) & (frags.x < x1) & (frags.y >= y0) & (frags.y < y1)
+        if not inside.all():
+            frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside])
+        if len(frags):
+            self.parts.append(frags)
+            self.held += len(frags)
+            if self.held >= self.LIMIT:
+                self.flush()
+        return len(frags)
+
+    def flush(self):
+        """Apply every queued fragment, in order."""
+        if not self.parts:
+            return
+        x = np.concatenate([f.x for f in self.parts])
+        y = np.concatenate([f.y for f in self.parts])
+        z = np.concatenate([f.z for f in self.parts])
+        vary = np.concatenate([np.asarray(f.vary) for f in self.parts])
+        self.parts, self.held = [], 0
+        color = fragment_colors(self.state, self.shader, vary)
+        # layer of each fragment: how many earlier fragments hit the same pixel
+        pixel = y * self.target.color.shape[1] + x
+        order = np.argsort(pixel, kind="stable")
+        sorted_pixel = pixel[order]
+        starts = np.r_[0, np.nonzero(np.diff(sorted_pixel))[0] + 1]
+        group_start = np.repeat(starts, np.diff(np.r_[starts, len(order)]))
+        layer = np.empty(len(order), np.int64)
+        layer[order] = np.arange(len(order)) - group_start
+        for k in range(int(layer.max()) + 1):
+            m = layer == k
+            apply_fragments(self.state, self.target, x[m], y[m], z[m], color[m])
+
+
+def fragment_colors(state, shader, vary):
+    """Step 1: the fragments' colours from their varyings, (m, 4)."""
     with np.errstate(invalid="ignore", over="ignore"):
-        diffuse, specular = shader.colors(np.asarray(frags.vary))
+        diffuse, specular = shader.colors(vary)
         color = np.array(diffuse, np.float64)
         if state.specular:
             color[:, :3] += specular[:, :3]
+    return color
 
+
+def apply_fragments(state, target, x, y, z, color):
+    """Steps 2 to 6 for fragments at distinct pixels (x, y) with depth z and colour (m, 4)."""
     # 2. depth test
     keep = np.ones(len(x), bool)
     if state.ztest:
-        d = depth_values(state, frags.z)
+        d = depth_values(state, z)
         stored = target.depth[y, x]
         if state.depth_bits == 24:
             stored = stored >> 8
@@ -153,7 +201,7 @@ def write_fragments(state, target, shader, frags):
         keep &= compare(state.alphafunc, a8, float(state.alpharef))
 
     if not keep.any():
-        return count
+        return
     x, y, color = x[keep], y[keep], color[keep]
 
     # 4. depth write
@@ -182,9 +230,9 @@ def write_fragments(state, target, shader, frags):
         out = color
 
     # 6. colour write
-    r, g, b = to_unorm8(out[:, 0]), to_unorm8(out[:, 1]), to_unorm8(out[:, 2])
-    a = to_unorm8(out[:, 3]) if state.target_has_alpha else np.full(len(x), 0xFF, np.uint32)
-    new = (a << 24) | (r << 16) | (g << 8) | b
+    q = to_unorm8(out)
+    a = q[:, 3] if state.target_has_alpha else np.uint32(0xFF)
+    new = (a << np.uint32(24)) | (q[:, 0] << np.uint32(16)) | (q[:, 1] << np.uint32(8)) | q[:, 2]
     keep_bits = 0
     for flag, bits in ((lib.D3DCOLORWRITEENABLE_RED, 0x00FF0000), (lib.D3DCOLORWRITEENABLE_GREEN, 0x0000FF00),
                        (lib.D3DCOLORWRITEENABLE_BLUE, 0x000000FF), (lib.D3DCOLORWRITEENABLE_ALPHA, 0xFF000000)):
@@ -192,4 +240,3 @@ def write_fragments(state, target, shader, frags):
             keep_bits |= bits
     keep_bits = np.uint32(keep_bits)
     target.color[y, x] = (new & ~keep_bits) | (old & keep_bits)
-    return count

@@ -40,9 +40,9 @@ from .state import FLT_MAX, color_from_dword, color_value
 
 
 def sat(x):
-    """Clamp to [0, 1]; NaN becomes 0 (as C's fminf(fmaxf(x, 0), 1))."""
-    x = np.asarray(x, np.float64)
-    return np.where(np.isnan(x), 0.0, np.clip(x, 0.0, 1.0))
+    """Clamp to [0, 1]; NaN becomes 0. This is C's fminf(fmaxf(x, 0), 1): fmax and fmin
+    return the other operand when one is NaN."""
+    return np.fmin(np.fmax(np.asarray(x, np.float64), 0.0), 1.0)
 
 
 def normalize(v):

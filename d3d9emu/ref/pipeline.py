@@ -3,8 +3,10 @@
     indices -> fetch -> vertex stage -> primitive assembly -> clip / cull -> rasterize -> fragments
 
 ``draw`` is what the device calls for D3DDEVTYPE_REF (through RefBackend); ``process_vertices``
-serves IDirect3DDevice9.ProcessVertices. Primitives are handled one at a time, in order, in
-plain Python; the pixels of one primitive are handled together with numpy.
+serves IDirect3DDevice9.ProcessVertices. Primitives are assembled, clipped and culled one at a
+time, in order, in plain Python; the surviving triangles are then rasterized in batches and the
+fragments of the whole draw go through the fragment operations together (numpy) — in an order
+that gives exactly the result of drawing the primitives one by one (fragment.FragmentQueue).
 
 Primitive assembly (spec §7.1), for primitive k of a draw:
 
@@ -31,8 +33,8 @@ import numpy as np
 from .._ffi import ffi, lib
 from . import clip as clipping
 from .fetch import Inputs
-from .fragment import Target, write_fragments
-from .raster import ScreenVertex, line_fragments, point_fragments, signed_area, snap, triangle_fragments
+from .fragment import FragmentQueue, Target
+from .raster import ScreenVertex, Triangles, line_fragments, point_fragments, signed_area, snap, triangle_fragments
 from .state import GUARD_BAND, DrawState
 from .vertex import process, project
 
@@ -103,22 +105,39 @@ def usable_cut(p):
 class _Draw:
     """The per-draw context the primitive functions share."""
 
+    BATCH = 4096               # triangles rasterized together
+
     def __init__(self, state, verts, shader, target, stats):
-        self.state, self.v, self.shader, self.target, self.stats = state, verts, shader, target, stats
+        self.state, self.v, self.shader, self.stats = state, verts, shader, stats
+        self.fragments = FragmentQueue(state, target, shader)
+        self.triangles = Triangles(state.flat)
 
     def screen(self, i):
         v = self.v
         return ScreenVertex(v.sx[i], v.sy[i], v.sz[i], v.rhw[i], v.vary[i])
 
     def emit(self, frags):
-        self.stats["fragments"] += write_fragments(self.state, self.target, self.shader, frags)
+        """Queue a line's or point's fragments (after the triangles queued before it)."""
+        self.rasterize()
+        self.stats["fragments"] += self.fragments.add(frags)
 
     def fill(self, corners, flat):
-        """Rasterize one triangle (culling already decided) and run its fragments."""
-        frags = triangle_fragments(self.state, corners, flat)
-        if frags is not None:
-            self.stats["triangles_rasterized"] += 1
-            self.emit(frags)
+        """Queue one triangle (culling already decided) for rasterization."""
+        self.triangles.add(corners, flat)
+        if len(self.triangles) >= self.BATCH:
+            self.rasterize()
+
+    def rasterize(self):
+        """Rasterize the queued triangles and queue their fragments."""
+        if len(self.triangles):
+            frags, boxed = triangle_fragments(self.state, self.triangles)
+            self.stats["triangles_rasterized"] += boxed
+            self.stats["fragments"] += self.fragments.add(frags)
+            self.triangles = Triangles(self.state.flat)
+
+    def finish(self):
+        self.rasterize()
+        self.fragments.flush()
 
     def culled(self, area):
         """Whether a (snapped, signed) area is removed by D3DRS_CULLMODE; area 0 always is."""
@@ -271,6 +290,7 @@ def draw(device, desc, stats=None):
             ctx.line(prim[0], prim[1], verts.vary[prim[0]] if state.flat else None)
         else:
             ctx.point(prim[0], verts.vary[prim[0]])
+    ctx.finish()
     return lib.D3D_OK
 
 

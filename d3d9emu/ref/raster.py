@@ -29,7 +29,7 @@ the three rhw are equal (and is then computed that way). See ``interpolate``.
 """
 import numpy as np
 
-from .state import SUBPIXEL, MAX_POINT_SIZE
+from .state import MAX_POINT_SIZE, SUBPIXEL
 
 HALF = SUBPIXEL // 2
 
@@ -58,8 +58,8 @@ class ScreenVertex:
 
 
 class Fragments:
-    """Pixels produced by one primitive (all distinct): x, y (int64), depth z (float64) and the
-    interpolated varyings (m, k)."""
+    """Pixels produced by primitives, in primitive order (each primitive's pixels distinct):
+    x, y (int64), depth z (float64) and the interpolated varyings (m, k)."""
 
     __slots__ = ("x", "y", "z", "vary")
 
@@ -70,82 +70,105 @@ class Fragments:
         return len(self.x)
 
 
-def triangle_coverage(X, Y, rect):
-    """Pixels covered by a clockwise snapped triangle (A > 0) inside rect = (x0, y0, x1, y1).
+class Triangles:
+    """Triangles waiting to be rasterized together, in primitive order: per triangle the three
+    ScreenVertex and, for D3DSHADE_FLAT, the provoking vertex's varyings."""
 
-    Returns (i, j, weights): pixel columns and rows (int64 arrays) and the (m, 3) barycentric
-    weights of the three vertices at those pixel centres; None when no pixel centre of the
-    rectangle lies in the triangle's bounding box."""
-    area = signed_area(X, Y)
-    assert area > 0
+    def __init__(self, flat):
+        self.flat = flat
+        self.corners, self.provoking = [], []
+
+    def add(self, corners, flat_vary=None):
+        self.corners.append(corners)
+        self.provoking.append(flat_vary)
+
+    def __len__(self):
+        return len(self.corners)
+
+
+def triangles_coverage(X, Y, rect):
+    """Pixels covered by clockwise snapped triangles (A > 0) inside rect = (x0, y0, x1, y1).
+
+    X, Y: (m, 3) int64 corners. Every triangle is tested at the pixel centres of its snapped
+    bounding box (clipped to the rectangle). Returns (tri, i, j, weights, boxed): for each
+    covered pixel its triangle's index (ascending), column, row and the (n, 3) barycentric
+    weights of the triangle's corners there; and per triangle whether its box held any pixel
+    centre at all."""
+    area = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
+    assert (area > 0).all()
     rx0, ry0, rx1, ry1 = rect
-    # Candidate pixels: centres inside the snapped bounding box, within the raster rectangle.
-    i0 = max(ceil_div(min(X), SUBPIXEL), rx0)
-    i1 = min(max(X) // SUBPIXEL, rx1 - 1)
-    j0 = max(ceil_div(min(Y), SUBPIXEL), ry0)
-    j1 = min(max(Y) // SUBPIXEL, ry1 - 1)
-    if i0 > i1 or j0 > j1:
-        return None
-    jj, ii = np.mgrid[j0:j1 + 1, i0:i1 + 1]
-    ii, jj = ii.ravel().astype(np.int64), jj.ravel().astype(np.int64)
-    px, py = ii * SUBPIXEL, jj * SUBPIXEL
-    covered = np.ones(ii.shape, bool)
+    i0 = np.maximum(-((-X.min(axis=1)) // SUBPIXEL), rx0)
+    i1 = np.minimum(X.max(axis=1) // SUBPIXEL, rx1 - 1)
+    j0 = np.maximum(-((-Y.min(axis=1)) // SUBPIXEL), ry0)
+    j1 = np.minimum(Y.max(axis=1) // SUBPIXEL, ry1 - 1)
+    width, height = np.maximum(i1 - i0 + 1, 0), np.maximum(j1 - j0 + 1, 0)
+    boxed = (width > 0) & (height > 0)
+    # the candidate pixels: box of triangle 0, then box of triangle 1, ...
+    size = width * height
+    tri = np.repeat(np.arange(len(X)), size)
+    k = np.arange(len(tri)) - np.repeat(np.cumsum(size) - size, size)
+    i = i0[tri] + k % width[tri]
+    j = j0[tri] + k // width[tri]
+    px, py = i * SUBPIXEL, j * SUBPIXEL
+    covered = np.ones(len(tri), bool)
     edge_values = []
     for a, b in ((0, 1), (1, 2), (2, 0)):
-        dx, dy = X[b] - X[a], Y[b] - Y[a]
-        E = dx * (py - Y[a]) - dy * (px - X[a])
-        top_left = dy < 0 or (dy == 0 and dx > 0)
+        ax, ay = X[tri, a], Y[tri, a]
+        dx, dy = X[tri, b] - ax, Y[tri, b] - ay
+        E = dx * (py - ay) - dy * (px - ax)
+        top_left = (dy < 0) | ((dy == 0) & (dx > 0))
         covered &= (E > 0) | ((E == 0) & top_left)
         edge_values.append(E)
-    # Edge 0->1 is opposite vertex 2, 1->2 opposite 0, 2->0 opposite 1.
+    # Edge 0->1 is opposite corner 2, 1->2 opposite corner 0, 2->0 opposite corner 1.
     E01, E12, E20 = (e[covered] for e in edge_values)
-    weights = np.stack([E12, E20, E01], axis=1).astype(np.float64) / float(area)
-    return ii[covered], jj[covered], weights
+    tri = tri[covered]
+    weights = np.stack([E12, E20, E01], axis=1).astype(np.float64) / area[tri, None].astype(np.float64)
+    return tri, i[covered], j[covered], weights, boxed
 
 
 def interpolate(weights, values, rhw):
-    """Perspective-correct interpolation of per-vertex values (3, k) at pixels with the given
-    barycentric weights (m, 3); rhw (3,) are the vertices' 1/w.
+    """Perspective-correct interpolation at pixels with barycentric weights (n, 3) of corner
+    values (n, 3, k), the corners' 1/w being rhw (n, 3).
 
-    Written relative to vertex 0, value = a0 + m1 (a1 - a0) + m2 (a2 - a0), so that a value
-    equal at the three vertices comes out exactly equal everywhere (a depth of exactly 0.5 is
+    Written relative to corner 0, value = a0 + m1 (a1 - a0) + m2 (a2 - a0), so that a value
+    equal at the three corners comes out exactly equal everywhere (a depth of exactly 0.5 is
     a rounding tie of D24: noise of 1e-17 would decide it). The weights m are the screen
-    barycentrics l, corrected for perspective, m_k = l_k rhw_k / sum(l rhw) — or l itself when
+    barycentrics l, corrected for perspective, m_k = l_k rhw_k / sum(l rhw) — or l itself where
     the three rhw are equal."""
-    if rhw[0] == rhw[1] == rhw[2]:
-        m1, m2 = weights[:, 1], weights[:, 2]
-    else:
-        lw = weights * rhw
-        total = lw[:, 0] + lw[:, 1] + lw[:, 2]
-        m1, m2 = lw[:, 1] / total, lw[:, 2] / total
-    return values[0] + m1[:, None] * (values[1] - values[0]) + m2[:, None] * (values[2] - values[0])
+    lw = weights * rhw
+    total = lw[:, 0] + lw[:, 1] + lw[:, 2]
+    affine = (rhw[:, 0] == rhw[:, 1]) & (rhw[:, 1] == rhw[:, 2])
+    m1 = np.where(affine, weights[:, 1], lw[:, 1] / total)
+    m2 = np.where(affine, weights[:, 2], lw[:, 2] / total)
+    a0, a1, a2 = values[:, 0], values[:, 1], values[:, 2]
+    return a0 + m1[:, None] * (a1 - a0) + m2[:, None] * (a2 - a0)
 
 
-def triangle_fragments(state, v, flat_vary=None):
-    """Rasterize a triangle of three ScreenVertex, already known to be drawn (culling done by
-    the caller, which also checks A != 0). flat_vary: the provoking vertex's varyings for
-    D3DSHADE_FLAT, else None. Returns Fragments, or None when the triangle's bounding box
-    holds no pixel centre of the raster rectangle."""
-    X = [snap(p.sx) for p in v]
-    Y = [snap(p.sy) for p in v]
-    if signed_area(X, Y) < 0:                 # walk every triangle clockwise
-        v = [v[0], v[2], v[1]]
-        X = [X[0], X[2], X[1]]
-        Y = [Y[0], Y[2], Y[1]]
-    covered = triangle_coverage(X, Y, state.rect)
-    if covered is None:
-        return None
-    i, j, weights = covered
-    # depth is affine on the screen (z/w is linear in screen space)
-    z = interpolate(weights, np.array([[p.sz] for p in v]), np.ones(3))[:, 0]
-    if flat_vary is not None:
-        vary = np.broadcast_to(flat_vary, (len(i), len(flat_vary)))
-    else:
-        values = np.stack([p.vary for p in v])
-        rhw = np.array([p.rhw for p in v])
-        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            vary = interpolate(weights, values, rhw)
-    return Fragments(i, j, z, vary)
+def triangle_fragments(state, batch):
+    """Rasterize a Triangles batch (culling already decided by the caller, which also checked
+    A != 0). Returns (Fragments of all the triangles, in order, and how many triangles had a
+    pixel centre of the raster rectangle in their bounding box — the C device's
+    "rasterized" count)."""
+    X = np.array([[snap(p.sx) for p in c] for c in batch.corners], np.int64)
+    Y = np.array([[snap(p.sy) for p in c] for c in batch.corners], np.int64)
+    corners = [list(c) for c in batch.corners]
+    for t, c in enumerate(corners):                  # walk every triangle clockwise
+        if (X[t, 1] - X[t, 0]) * (Y[t, 2] - Y[t, 0]) - (X[t, 2] - X[t, 0]) * (Y[t, 1] - Y[t, 0]) < 0:
+            corners[t] = [c[0], c[2], c[1]]
+            X[t] = X[t, [0, 2, 1]]
+            Y[t] = Y[t, [0, 2, 1]]
+    tri, i, j, weights, boxed = triangles_coverage(X, Y, state.rect)
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        # depth is affine on the screen (z/w is linear in screen space)
+        sz = np.array([[p.sz for p in c] for c in corners])
+        z = interpolate(weights, sz[tri, :, None], np.ones((len(tri), 3)))[:, 0]
+        if batch.flat:
+            vary = np.stack(batch.provoking)[tri]
+        else:
+            values = np.array([[p.vary for p in c] for c in corners])
+            rhw = np.array([[p.rhw for p in c] for c in corners])
+            vary = interpolate(weights, values[tri], rhw[tri])
+    return Fragments(i, j, z, vary), int(boxed.sum())
 
 
 def line_fragments(state, a, b, flat_vary=None):

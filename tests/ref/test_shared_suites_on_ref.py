@@ -18,7 +18,7 @@ from d3d9emu import D3DDEVTYPE_REF
 TESTS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SUITES = ["raster/test_coverage.py", "raster/test_depth.py", "raster/test_shading.py", "raster/test_clipping.py",
           "raster/test_fragment_ops.py", "conformance/test_vertex_formats.py", "conformance/test_errors.py",
-          "golden/test_samples.py"]
+          "golden/test_samples.py", "golden/test_lighting_samples.py"]
 sys.path.insert(0, os.path.join(TESTS, "golden"))
 import golden  # noqa: E402  (tests/golden/golden.py: render_sample, compare_golden)
 
