@@ -14,11 +14,16 @@ stages as the C device (csrc/), each written plainly from the formulas of the sp
     raster.py     snapping, the fill rule, coverage of triangles / lines / points, interpolation
     fragment.py   depth test, alpha test, blending, colour write
     pipeline.py   one draw: assembly, culling, fill modes, primitives in order
+    scenes.py     hard cases and random scenes for d3d9emu.compare (HAL against REF)
 
 The front end is shared: ``CreateDevice(..., D3DDEVTYPE_REF, ...)`` builds the same Python
 device (validation, state, resources); only the backend differs. The device fills the same
 ``struct d3d9emu_draw`` for both and calls ``RefBackend.draw`` instead of the C
 ``d3d9emu_draw``.
+
+The reference device keeps the C device's counters in ``dev.stats`` (draws, vertices,
+triangles assembled / clipped / rasterized, fragments) with the same meaning, so those can be
+compared too; ``RefBackend.stats`` adds ``bad_cuts`` (pipeline.usable_cut).
 
 Where the two devices must agree exactly. Coverage is decided by integer arithmetic on snapped
 positions, and the positions themselves are computed by both devices in float64 with the same

@@ -21,6 +21,10 @@ device agree pixel for pixel:
 * **Points** are squares of side s centred on the snapped position: pixel i is lit when
   X - 256 s/2 <= 256 i < X + 256 s/2 (half-size snapped too), and likewise for j.
 
+Triangles are rasterized in batches (``Triangles``, ``triangle_fragments``): every triangle of a
+batch is tested at the pixel centres of its own bounding box, all at once; lines and points one
+at a time.
+
 Interpolation is perspective-correct, in float64, from the snapped positions. The barycentric
 weight l_k of vertex k at a pixel is the edge function of the opposite edge divided by A —
 exact integers divided once. Depth is affine in screen space (z/w is linear on the screen);
