@@ -112,7 +112,7 @@ class Scene:
 
 class Frame:
     """What a render gives back: rgba (H, W, 4) uint8, depth (H, W) raw stored values or None,
-    the seconds the draws took, and the device's counters (``dev.stats``; REF adds bad_cuts)."""
+    the seconds the draws took, and the device's counters (``dev.stats``)."""
 
     def __init__(self, rgba, depth, seconds, stats=None):
         self.rgba, self.depth, self.seconds, self.stats = rgba, depth, seconds, stats
@@ -185,10 +185,7 @@ def render(scene, devtype, generic=False):
     depth = None
     if scene.depth is not None:
         depth = dev.GetDepthStencilSurface().pixels().copy()
-    stats = dev.stats
-    if dev.is_reference:
-        stats["bad_cuts"] = dev._backend.stats["bad_cuts"]
-    return Frame(rgba, depth, seconds, stats)
+    return Frame(rgba, depth, seconds, dev.stats)
 
 
 # ------------------------------------------------------------------------------------ coverage
@@ -411,7 +408,7 @@ class Comparison:
     def as_dict(self):
         keys = ["name", "coverage_mismatches", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
-                "hal_seconds", "ref_seconds", "ref_bad_cuts", "counter_mismatches"]
+                "hal_seconds", "ref_seconds", "counter_mismatches"]
         return {k: getattr(self, k, None) for k in keys}
 
     @property
@@ -482,8 +479,6 @@ def compare_scene(scene, generic=False, images=False):
     ref_ids, ref_counts = coverage_maps(ref_cov.rgba)
     mismatch = (hal_ids != ref_ids) | (hal_counts != ref_counts)
     c.coverage_mismatches = int(mismatch.sum())
-    # clipped primitives REF dropped for a cut without a usable position (ref/pipeline.usable_cut)
-    c.ref_bad_cuts = ref.stats["bad_cuts"] + ref_cov.stats["bad_cuts"]
     # Both devices count the same things: primitives assembled, clipped, rasterized, fragments.
     c.counter_mismatches = {k: (hal.stats[k], ref.stats[k]) for k in COUNTERS if hal.stats[k] != ref.stats[k]}
     c.covered_pixels = int((ref_counts > 0).sum())

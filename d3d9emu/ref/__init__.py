@@ -23,7 +23,7 @@ device (validation, state, resources); only the backend differs. The device fill
 
 The reference device keeps the C device's counters in ``dev.stats`` (draws, vertices,
 triangles assembled / clipped / rasterized, fragments) with the same meaning, so those can be
-compared too; ``RefBackend.stats`` adds ``bad_cuts`` (pipeline.usable_cut).
+compared too (``RefBackend.stats`` holds the same counters for this device alone).
 
 Where the two devices must agree exactly. Coverage is decided by integer arithmetic on snapped
 positions, and the positions themselves are computed by both devices in float64 with the same
@@ -43,8 +43,7 @@ class RefBackend:
     def __init__(self, device):
         self.device = device
         #: counters since creation: draws, vertices, triangles (assembled), triangles_clipped,
-        #: triangles_rasterized, fragments (reaching the depth test), and bad_cuts (clipped
-        #: primitives dropped because a cut had no usable screen position, pipeline.usable_cut)
+        #: triangles_rasterized, fragments (reaching the depth test)
         self.stats = pipeline.new_stats()
 
     def draw(self, desc):

@@ -3,17 +3,20 @@
 D3D9's clip volume is -w <= x <= w, -w <= y <= w, 0 <= z <= w (spec §1.4). Only the near and
 far planes must really cut geometry; x and y may be handled with a guard band, because the
 rasterizer never writes outside its rectangle anyway. Both d3d9emu devices cut against the
-guard band — the square of +-16384 pixels around the viewport — so that snapped screen
+guard band — the square of +-16384 pixels around the screen origin — so that snapped screen
 coordinates always stay small integers (|X| <= 2^22). The planes, in the order every test and
 every cut uses them, are given by their signed distance (negative = outside)::
 
-    0 near     z
-    1 far      w - z
-    2 left     x - gb_xlo w          (gb_* = the guard band in NDC, see state.py)
-    3 right    gb_xhi w - x
-    4 bottom   y - gb_ylo w
-    5 top      gb_yhi w - y
-    6 w > 0    w - 1e-300            (everything behind the eye, and w == 0, is cut away)
+    0 w > 0    w - 1e-300            (everything behind the eye, and w == 0, is cut away)
+    1 near     z
+    2 far      w - z
+    3 left     x - gb_xlo w          (gb_* = the guard band in NDC, see state.py)
+    4 right    gb_xhi w - x
+    5 bottom   y - gb_ylo w
+    6 top      gb_yhi w - y
+
+The w plane comes first so that a cut made at a tiny w is still bounded by the guard-band
+planes that follow.
 
 A vertex whose clip coordinates are not all finite is *invalid*: every primitive using it is
 dropped (there is no meaningful way to cut a triangle with a NaN corner).
@@ -34,13 +37,13 @@ def plane_distances(state, c):
     """Signed distances of clip-space points c (..., 4) to the seven planes: (..., 7)."""
     x, y, z, w = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
     return np.stack([
+        w - W_EPSILON,
         z,
         w - z,
         x - state.gb_xlo * w,
         state.gb_xhi * w - x,
         y - state.gb_ylo * w,
         state.gb_yhi * w - y,
-        w - W_EPSILON,
     ], axis=-1)
 
 

@@ -22,8 +22,8 @@ polygon, the polygon's new corners are projected, and the polygon is drawn as a 
 first corner. Culling (D3DRS_CULLMODE) looks at the snapped signed area — for a clipped
 polygon at the sum of its fan triangles' areas, and fan triangles that snapping turned the
 other way round (slivers) are skipped. D3DFILL_WIREFRAME and D3DFILL_POINT draw the edges or
-corners of the original triangle once it has survived culling. A primitive whose cut has no
-usable screen position is dropped (``usable_cut``); RefBackend.stats counts them (bad_cuts).
+corners of the original triangle once it has survived culling. A corner that is not
+raster.screen_ok (a degenerate cut) gives its triangles zero area: they are not drawn.
 
 Lines are clipped parametrically (clip.clip_line) and drawn by raster.line_fragments; a point
 is drawn only when its vertex is inside the clip volume.
@@ -34,8 +34,8 @@ from .._ffi import ffi, lib
 from . import clip as clipping
 from .fetch import Inputs
 from .fragment import FragmentQueue, Target
-from .raster import ScreenVertex, Triangles, line_fragments, point_fragments, signed_area, snap, triangle_fragments
-from .state import GUARD_BAND, DrawState
+from .raster import ScreenVertex, Triangles, line_fragments, point_fragments, snapped_area, triangle_fragments
+from .state import DrawState
 from .vertex import process, project
 
 _VERTICES_PER = {
@@ -86,20 +86,6 @@ def assemble(primitive_type, count):
     if primitive_type == lib.D3DPT_LINESTRIP:
         return np.stack([k, k + 1], axis=1)
     return k[:, None]                                       # POINTLIST
-
-
-def usable_cut(p):
-    """Whether a vertex made by clipping has a usable screen position.
-
-    A cut lies on a clip plane, so it projects inside the guard band (+-16384 pixels) up to
-    rounding. Two things break that: a cut landing on w == 0 — an edge through the clip-space
-    origin, where every plane meets (a vertex and its negation), or in + t (out - in)
-    cancelling to 0 when the ends' w differ enormously (1e30 against 1) — and, from the same
-    cancellation, a cut projecting far outside the guard band. Either way the corner has no
-    meaningful position (and its snapped coordinates would overflow 64-bit edge functions),
-    so the primitive is dropped: cuts must be finite and within twice the guard band."""
-    limit = 2.0 * GUARD_BAND
-    return bool(abs(p.sx) <= limit and abs(p.sy) <= limit)       # False for NaN too
 
 
 class _Draw:
@@ -177,9 +163,6 @@ class _Draw:
                 a = at(t0)
             if t1 < 1.0:
                 b = at(t1)
-            if not (usable_cut(a) and usable_cut(b)):
-                self.stats["bad_cuts"] += 1
-                return
         self.emit(line_fragments(st, a, b, flat_vary))
 
     # ---------------------------------------------------------------- triangles
@@ -204,8 +187,7 @@ class _Draw:
         flat = v.vary[tri[0]] if st.flat else None
         if not (codes[0] | codes[1] | codes[2]):
             corners = [self.screen(i) for i in tri]
-            area = signed_area([snap(p.sx) for p in corners], [snap(p.sy) for p in corners])
-            if self.culled(area):
+            if self.culled(snapped_area(corners)):
                 return
             if st.fill == lib.D3DFILL_SOLID:
                 self.fill(corners, flat)
@@ -218,18 +200,12 @@ class _Draw:
         poly = clipping.clip_polygon(st, poly, codes[0] | codes[1] | codes[2])
         if len(poly) < 3:
             return
-        corners = []
         for c in poly:
             if c.screen is None:
                 c.screen = ScreenVertex(*project(st, c.clip), c.vary)
-                if not usable_cut(c.screen):
-                    self.stats["bad_cuts"] += 1
-                    return
-            corners.append(c.screen)
-        X = [snap(p.sx) for p in corners]
-        Y = [snap(p.sy) for p in corners]
+        corners = [c.screen for c in poly]
         fan = [(0, k, k + 1) for k in range(1, len(corners) - 1)]
-        areas = [signed_area([X[a], X[b], X[c]], [Y[a], Y[b], Y[c]]) for a, b, c in fan]
+        areas = [snapped_area([corners[a], corners[b], corners[c]]) for a, b, c in fan]
         total = sum(areas)
         if self.culled(total):
             return
@@ -238,7 +214,7 @@ class _Draw:
             return
         for (a, b, c), area in zip(fan, areas):
             if area == 0 or (area > 0) != (total > 0):
-                continue                                    # a sliver snapping turned over
+                continue                    # a sliver snapping turned over, or off screen
             self.fill([corners[a], corners[b], corners[c]], flat)
 
 
@@ -255,9 +231,9 @@ def _prepare(device, desc, numbers):
 
 def new_stats():
     """Counters of a reference device, as RefBackend.stats keeps them: the C device's names
-    (struct d3d9emu_stats) with the same meaning, and bad_cuts (see usable_cut)."""
+    (struct d3d9emu_stats) with the same meaning."""
     return {"draws": 0, "vertices": 0, "triangles": 0, "triangles_clipped": 0, "triangles_rasterized": 0,
-            "fragments": 0, "bad_cuts": 0}
+            "fragments": 0}
 
 
 def draw(device, desc, stats=None):

@@ -33,9 +33,20 @@ the three rhw are equal (and is then computed that way). See ``interpolate``.
 """
 import numpy as np
 
-from .state import MAX_POINT_SIZE, SUBPIXEL
+from .state import GUARD_BAND, MAX_POINT_SIZE, SUBPIXEL
 
 HALF = SUBPIXEL // 2
+
+
+def screen_ok(p):
+    """Whether rasterization accepts a screen position: within twice the guard band (16384
+    pixels), which keeps every snapped product inside 64 bits. Clipping leaves positions in
+    the guard band up to rounding; only a degenerate cut — on w == 0 where an edge passes
+    through the clip-space origin, or from in + t (out - in) cancelling when the ends' w differ
+    enormously — lands elsewhere (or on NaN). Triangles, lines and points with such a corner
+    are not drawn (and count as zero area for culling)."""
+    limit = 2.0 * GUARD_BAND
+    return bool(abs(p.sx) <= limit and abs(p.sy) <= limit)      # False for NaN too
 
 
 def snap(s):
@@ -50,6 +61,13 @@ def ceil_div(n, d):
 def signed_area(X, Y):
     """Twice the signed area of the snapped triangle; > 0 when clockwise on screen."""
     return (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0])
+
+
+def snapped_area(corners):
+    """signed_area of three ScreenVertex after snapping; 0 when a corner is not screen_ok."""
+    if not all(screen_ok(p) for p in corners):
+        return 0
+    return signed_area([snap(p.sx) for p in corners], [snap(p.sy) for p in corners])
 
 
 class ScreenVertex:
@@ -179,10 +197,13 @@ def line_fragments(state, a, b, flat_vary=None):
     """Rasterize the line a -> b (ScreenVertex) with the diamond-exit rule (module docstring).
     Pixels outside the raster rectangle across the minor axis are left for the fragment stage
     to drop. Returns Fragments."""
+    nothing = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros((0, len(a.vary))))
+    if not (screen_ok(a) and screen_ok(b)):
+        return nothing
     X0, Y0, X1, Y1 = snap(a.sx), snap(a.sy), snap(b.sx), snap(b.sy)
     DX, DY = X1 - X0, Y1 - Y0
     if DX == 0 and DY == 0:
-        return Fragments(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros((0, len(a.vary))))
+        return nothing
     x_major = abs(DX) >= abs(DY)
     M0, M1, m0 = (X0, X1, Y0) if x_major else (Y0, Y1, X0)
     dM, dm = (DX, DY) if x_major else (DY, DX)
@@ -241,7 +262,7 @@ def point_fragments(state, p, psize, vary):
     """The square of a point (ScreenVertex p) of the given PSIZE. Returns Fragments."""
     size = point_size(state, psize)
     nothing = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros((0, len(vary))))
-    if size is None:
+    if size is None or not screen_ok(p):
         return nothing
     half = int(np.floor(size * HALF + 0.5))
     X, Y = snap(p.sx), snap(p.sy)

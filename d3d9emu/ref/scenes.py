@@ -325,6 +325,19 @@ def behind_eye():
 
 
 @hard
+def degenerate_cuts():
+    """Cuts that land near w = 0 or far outside the guard band: a corner at w = 1e30 next to one
+    beyond the guard band, an edge through the clip-space origin, a vertex with negative rhw."""
+    tris = [[(10.0, 10.0, 0.5, 1e-30), (16400.0, 12.0, 0.5, 1.0), (12.0, 30.0, 0.5, 1.0)],
+            [(0.0, 0.0, 0.5, 1.0), (31.0, 31.0, 0.5, 1.0), (0.0, 0.0, 0.5, -1.0)],
+            [(5.0, 0.0, 0.2, 1.0), (30.0, 10.0, 0.5, 1.0), (0.0, 0.0, 0.0, -1.0)],
+            [(0.0, 0.0, 0.5, 1.4e-45), (16385.0, 0.0, 0.5, 1.0), (0.0, 1.0, 0.5, 1.0)],
+            [(40.0, 50.0, 0.5, 1e-30), (-16500.0, 52.0, 0.5, 1.0), (45.0, 60.0, 0.5, 2.0)]]
+    draws = [tl_triangles(tris, calls=[NO_CULL, rs(lib.D3DRS_FILLMODE, fill)]) for fill in (3, 2, 1)]
+    return Scene("degenerate_cuts", draws, 32, 32)
+
+
+@hard
 def degenerate():
     """Collinear and repeated vertices, zero-area triangles, degenerate strip stitching."""
     tris = [[(5, 5, .5, 1), (20, 20, .5, 1), (35, 35, .5, 1)],      # collinear

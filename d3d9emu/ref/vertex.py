@@ -8,10 +8,11 @@ For each vertex of the draw this computes, in float64:
 
   A pre-transformed (XYZRHW) vertex already holds screen x, y, depth z and rhw = 1/w (rhw 0 is
   read as 1, as Wine and DXVK do, spec §6.5); its clip position is rebuilt from the viewport,
-  ``(((x - vx) 2/vw - 1) cw, (1 - (y - vy) 2/vh) cw, z cw, cw)`` with cw = 1/rhw, only so it can
-  be clipped like any other vertex. It keeps its own x, y exactly, is never lit, and
+  ``(((x - vx) (2/vw) - 1) cw, (1 - (y - vy) (2/vh)) cw, z cw, cw)`` with cw = 1/rhw, only so it
+  can be clipped like any other vertex. It keeps its own x, y exactly, is never lit, and
   sz = float32(MinZ + z (MaxZ - MinZ));
-* its clip code (clip.py);
+* its clip code (clip.py; for a pre-transformed vertex tested on the screen values,
+  ``pretransformed_codes``);
 * for a vertex inside the clip volume, its screen position (``project``);
 * its *varyings*, the numbers the rasterizer interpolates: the diffuse and specular colours
   (Gouraud and flat shading), or, for per-pixel lighting (D3DSHADE_PHONG), what the lighting
@@ -30,6 +31,7 @@ import numpy as np
 from .. import _ffi
 from . import lighting
 from .clip import INVALID, clip_codes
+from .state import GUARD_BAND
 
 lib = _ffi.lib
 
@@ -46,6 +48,19 @@ def project(state, clip):
         sz = np.float32(state.minz + (z / w) * (state.maxz - state.minz)).astype(np.float64)
         rhw = np.float32(1.0 / w).astype(np.float64)
     return sx, sy, sz, rhw
+
+
+def pretransformed_codes(q, rhw, cw):
+    """Clip codes of pre-transformed vertices, tested on their own screen values (exact, no
+    division): outside w > 0 when rhw <= 0, near when z < 0, far when z > 1, and the guard
+    band when x or y is beyond +-16384 pixels. The bits are those of clip.clip_codes."""
+    x, y, z = q[:, 0], q[:, 1], q[:, 2]
+    gb = GUARD_BAND
+    code = np.zeros(len(q), np.int64)
+    for bit, outside in enumerate([~(rhw > 0.0), z < 0.0, z > 1.0, x < -gb, x > gb, y > gb, y < -gb]):
+        code |= np.where(outside, 1 << bit, 0)
+    finite = np.isfinite(q).all(axis=1) & np.isfinite(cw)
+    return np.where(finite, code, INVALID)
 
 
 class Vertices:
@@ -142,11 +157,11 @@ def process(state, inputs):
         if state.pretransformed:
             rhw = np.where(w == 0.0, 1.0, w)
             cw = 1.0 / rhw
-            clip = np.stack([((x - state.vx) * 2.0 / state.vw - 1.0) * cw,
-                             (1.0 - (y - state.vy) * 2.0 / state.vh) * cw,
+            clip = np.stack([((x - state.vx) * (2.0 / state.vw) - 1.0) * cw,
+                             (1.0 - (y - state.vy) * (2.0 / state.vh)) * cw,
                              z * cw,
                              cw], axis=1)
-            code = np.where(np.isfinite(q).all(axis=1), clip_codes(state, clip), INVALID)
+            code = pretransformed_codes(q, rhw, cw)
             sz = np.float32(state.minz + z * (state.maxz - state.minz)).astype(np.float64)
             screen = (x, y, sz, np.float32(rhw).astype(np.float64))
         else:

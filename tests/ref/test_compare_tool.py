@@ -106,6 +106,4 @@ def test_small_errors_in_ref_are_caught(monkeypatch):
     monkeypatch.undo()
     snap = raster.snap
     monkeypatch.setattr(raster, "snap", lambda s: snap(s) + 1)
-    import d3d9emu.ref.pipeline as pipeline
-    monkeypatch.setattr(pipeline, "snap", raster.snap)
     assert compare_scene(hard_case("grid_watertight_tl")).coverage_mismatches > 0

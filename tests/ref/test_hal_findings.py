@@ -1,43 +1,19 @@
 """Disagreements found while building the reference device, each with a minimal repro.
 
 A test marked ``xfail(strict=True)`` states what should hold and fails today because of a
-defect outside d3d9emu/ref (in the C device); when the defect is fixed the test
-passes, strict xfail turns that into a failure, and the mark should be removed. The REF side of
-each finding is asserted normally.
+defect outside d3d9emu/ref (in the C device); when the defect is fixed the test passes, strict
+xfail turns that into a failure, and the mark should be removed. The REF side of each finding
+is asserted normally.
+
+Fixed so far (now ordinary hard cases): cuts at w ~ 0 or far outside the guard band, which the
+C device used to snap with undefined behaviour (hard case ``degenerate_cuts``).
 """
 import numpy as np
 import pytest
 
 from d3d9emu import *
-from d3d9emu.compare import Draw, Scene, compare_scene, create_device
-from d3d9emu.ref.scenes import TL, TL_FVF, perspective_fov_lh, records, rs
-
-# A pre-transformed triangle with one corner very far away (rhw 1e-30, w = 1e30) and one just
-# beyond the guard band (x = 16400 > 16384). Cutting the edge between them from the inside
-# corner, P = in + t (out - in) with t ~ 1 - 1e-33, cancels to garbage: the cut lands near
-# w = 0 / outside the guard band, so it has no usable screen position. REF drops the triangle
-# (pipeline.usable_cut); the C device projects it anyway, snaps NaN / huge values with
-# (int64_t)floor(...) — undefined behaviour — and draws hundreds of pixels.
-FAR_AND_BEYOND = [(10.0, 10.0, 0.5, 1e-30), (16400.0, 12.0, 0.5, 1.0), (12.0, 30.0, 0.5, 1.0)]
-
-
-def _far_and_beyond_scene(fill=D3DFILL_SOLID):
-    v = records(TL, [(x, y, z, w, 0xFFFFFFFF) for x, y, z, w in FAR_AND_BEYOND])
-    return Scene("far_and_beyond", [Draw(D3DPT_TRIANGLELIST, 1, v, TL_FVF,
-                                         calls=[rs(D3DRS_CULLMODE, D3DCULL_NONE), rs(D3DRS_FILLMODE, fill)])], 32, 32)
-
-
-def test_ref_drops_a_cut_without_screen_position():
-    c = compare_scene(_far_and_beyond_scene())
-    assert c.ref_bad_cuts > 0 and c.covered_pixels == 0
-
-
-@pytest.mark.xfail(strict=True, reason="HAL bug: clip.c projects and snaps cuts at w ~ 0 / far outside "
-                                       "the guard band (UB in snap(), int64 overflow in setup)")
-@pytest.mark.parametrize("fill", [D3DFILL_SOLID, D3DFILL_WIREFRAME, D3DFILL_POINT])
-def test_hal_drops_a_cut_without_screen_position(fill):
-    assert compare_scene(_far_and_beyond_scene(fill)).coverage_mismatches == 0
-
+from d3d9emu.compare import create_device
+from d3d9emu.ref.scenes import perspective_fov_lh
 
 def _process_at_eye(devtype):
     """ProcessVertices of a vertex in front of the camera, then of one at the eye (w = 0)."""
@@ -65,3 +41,37 @@ def test_ref_process_vertices_at_the_eye_is_not_a_stale_value():
 def test_hal_process_vertices_at_the_eye_is_not_a_stale_value():
     first, at_eye = _process_at_eye(D3DDEVTYPE_HAL)
     assert not (at_eye == first).all()
+
+
+def _line_to_the_eye(devtype):
+    """White pixels after a line whose clipped end rounds onto its outside vertex (w == 0)."""
+    XYZC = np.dtype([("p", "<f4", 3), ("c", "<u4")])
+    dev = create_device(devtype, 32, 32)
+    dev.Clear(0, None, D3DCLEAR_TARGET, 0, 1.0, 0)
+    dev.SetRenderState(D3DRS_LIGHTING, 0)
+    dev.SetRenderState(D3DRS_ZENABLE, 0)
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
+    # an ordinary black line first: its second vertex projects to screen (31, 31)
+    a = np.array([((0.0, 0.0, 0.5), 0xFF000000), ((0.9375, -0.9375, 0.5), 0xFF000000)], XYZC)
+    dev.DrawPrimitiveUP(D3DPT_LINELIST, 1, a, 16)
+    # projection with w = z: (0, 0, 1) has w = 1, (0, 0, 0) has w = 0 (outside w > 0). The w
+    # plane cut is at t = 1 / (1 + 1e-300) = 1.0: the clipped end is the outside vertex itself,
+    # which has no screen position.
+    proj = np.zeros((4, 4), np.float32)
+    proj[2, 3] = 1.0
+    dev.SetTransform(D3DTS_PROJECTION, proj)
+    b = np.array([((0.0, 0.0, 1.0), 0xFFFFFFFF), ((0.0, 0.0, 0.0), 0xFFFFFFFF)], XYZC)
+    dev.DrawPrimitiveUP(D3DPT_LINELIST, 1, b, 16)
+    px = dev.GetBackBuffer(0, 0, D3DBACKBUFFER_TYPE_MONO).pixels() & 0xFFFFFF
+    return int((px == 0xFFFFFF).sum())
+
+
+def test_ref_line_clipped_onto_w0_draws_nothing():
+    assert _line_to_the_eye(D3DDEVTYPE_REF) == 0
+
+
+@pytest.mark.xfail(strict=True, reason="HAL bug: draw_line keeps the original end when t1 rounds to 1 "
+                                       "(or t0 to 0), and that end, outside the clip volume, was never "
+                                       "projected: raster_line uses a stale screen position")
+def test_hal_line_clipped_onto_w0_draws_nothing():
+    assert _line_to_the_eye(D3DDEVTYPE_HAL) == 0

@@ -20,7 +20,6 @@ def test_hard_case(name):
     c = compare_scene(scene)
     assert c.covered_pixels > 0, "the case draws nothing"
     assert c.coverage_mismatches == 0
-    assert c.ref_bad_cuts == 0
     assert not c.counter_mismatches, "primitives / fragments counted differently (HAL, REF)"
     assert c.max_channel_error <= scene.tolerance, "worst pixel (x, y, hal, ref): %r" % (c.worst,)
     if scene.tolerance <= 1:

@@ -9,7 +9,7 @@
 """
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from d3d9emu import *
 from d3d9emu.compare import MAX_DIFFERING, Draw, Scene, compare_scene
@@ -58,9 +58,8 @@ def _tl_scene(vs, prim, cull, fill):
        st.sampled_from(PRIMS), st.sampled_from([1, 2, 3]), st.sampled_from([1, 2, 3]))
 def test_extreme_pretransformed_coverage(vs, prim, cull, fill):
     c = compare_scene(_tl_scene(vs, prim, cull, fill))
-    # Cuts without a usable screen position are a known HAL defect (test_hal_findings.py).
-    assume(c.ref_bad_cuts == 0)
     assert c.coverage_mismatches == 0
+    assert not c.counter_mismatches
 
 
 @SETTINGS
@@ -87,5 +86,5 @@ def test_random_projection_coverage(vs, m, prim, fill):
     calls = [NO_CULL, rs(D3DRS_FILLMODE, fill), rs(D3DRS_LIGHTING, 0),
              transform(D3DTS_PROJECTION, np.array(m, np.float32).reshape(4, 4))]
     c = compare_scene(Scene("hypothesis", [Draw(prim, _count(prim, len(vs)), v, XYZC_FVF, calls=calls)], 32, 32))
-    assume(c.ref_bad_cuts == 0)
     assert c.coverage_mismatches == 0
+    assert not c.counter_mismatches
