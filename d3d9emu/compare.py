@@ -42,6 +42,12 @@ coverage mismatch is any pixel where either differs: a pixel covered by one devi
 the other, by another primitive, or a different number of times (a crack or a double hit at a
 shared edge). The hard cases expect 0.
 
+(The count saturates at 255 writes; a Clear between draws, in captured programs, clears the
+coverage too.)
+
+**Counters.** Both devices count draws, vertices, triangles assembled / clipped / rasterized
+and fragments the same way (``dev.stats``); any difference is reported.
+
 Depth is compared too (``depth_max_lsb``: the largest difference of the stored depth values,
 in units of the format's last bit).
 """
