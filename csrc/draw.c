@@ -249,7 +249,9 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     process_vertices(ctx, d.decl, 0, n);
     for (uint32_t i = 0; i < n; i++) {
         struct pvert *p = &ctx->pv[i];
-        if (!d.decl->pretransformed && p->code != 0 && p->clip[3] != 0.0) project_vertex(&ctx->d, p);
+        /* vertices outside the clip volume were not projected by the vertex stage; at w = 0
+         * the division gives inf or NaN, which is what x / w is there */
+        if (!d.decl->pretransformed && p->code != 0) project_vertex(&ctx->d, p);
         out[i].x = (float)p->sx;
         out[i].y = (float)p->sy;
         out[i].z = p->sz;

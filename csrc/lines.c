@@ -106,8 +106,13 @@ void draw_line(struct context *ctx, const struct pvert *a, const struct pvert *b
     float fa[MAXV], fb[MAXV];
     const struct pvert *pa = a, *pb = b;
     const float *qa = va, *qb = vb;
+    /* Cut ends are interpolated; an end kept because its cut rounded to t = 0 or 1 may still be
+     * outside the volume, where the vertex stage did not project it: project it here (at
+     * w = 0 that is inf, and the line is dropped). */
     if (t0 > 0.0) { interpolate_vertex(d, a, b, va, vb, t0, &na, fa); pa = &na; qa = fa; }
+    else if (ca) { na = *a; project_vertex(d, &na); pa = &na; }
     if (t1 < 1.0) { interpolate_vertex(d, a, b, va, vb, t1, &nb, fb); pb = &nb; qb = fb; }
+    else if (cb) { nb = *b; project_vertex(d, &nb); pb = &nb; }
     raster_line(ctx, pa, pb, qa, qb, provoking);
 }
 

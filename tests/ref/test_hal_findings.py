@@ -1,11 +1,7 @@
-"""Disagreements found while building the reference device, each with a minimal repro.
+"""Defects of the C device found while building the reference device, each with a minimal
+repro, kept as regression tests now that they are fixed. The REF side of each is asserted too.
 
-A test marked ``xfail(strict=True)`` states what should hold and fails today because of a
-defect outside d3d9emu/ref (in the C device); when the defect is fixed the test passes, strict
-xfail turns that into a failure, and the mark should be removed. The REF side of each finding
-is asserted normally.
-
-Fixed so far (now ordinary hard cases): cuts at w ~ 0 or far outside the guard band, which the
+Also fixed (now an ordinary hard case): cuts at w ~ 0 or far outside the guard band, which the
 C device used to snap with undefined behaviour (hard case ``degenerate_cuts``).
 """
 import numpy as np
@@ -36,11 +32,12 @@ def test_ref_process_vertices_at_the_eye_is_not_a_stale_value():
     assert not np.isfinite(at_eye[:2]).any()        # x / w with w = 0: no position
 
 
-@pytest.mark.xfail(strict=True, reason="HAL bug: d3d9emu_process_vertices reports pv[i].sx.. of a vertex "
-                                       "with code != 0 and w == 0, which vertex.c never wrote (stale)")
 def test_hal_process_vertices_at_the_eye_is_not_a_stale_value():
+    # was: d3d9emu_process_vertices reported the screen position of a w == 0 vertex, which the
+    # vertex stage never wrote (stale from the previous call)
     first, at_eye = _process_at_eye(D3DDEVTYPE_HAL)
-    assert not (at_eye == first).all()
+    assert np.isfinite(first).all()
+    assert not np.isfinite(at_eye[:2]).any()
 
 
 def _line_to_the_eye(devtype):
@@ -70,8 +67,7 @@ def test_ref_line_clipped_onto_w0_draws_nothing():
     assert _line_to_the_eye(D3DDEVTYPE_REF) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="HAL bug: draw_line keeps the original end when t1 rounds to 1 "
-                                       "(or t0 to 0), and that end, outside the clip volume, was never "
-                                       "projected: raster_line uses a stale screen position")
 def test_hal_line_clipped_onto_w0_draws_nothing():
+    # was: draw_line kept the original end when t1 rounded to 1, and that end, outside the clip
+    # volume, had never been projected: raster_line drew from a stale screen position
     assert _line_to_the_eye(D3DDEVTYPE_HAL) == 0
