@@ -370,8 +370,14 @@ def main(argv=None):
             print(json.dumps(line), flush=True)
             lines.append(line)
     if args.report:
+        import speed_error
         from report import write_report
-        write_report(lines)
+        config_lines = speed_error.configurations()
+        sweep_lines = speed_error.sweep()
+        for line in config_lines + sweep_lines:
+            print(json.dumps(line), flush=True)
+        speed_error.plot(sweep_lines, os.path.join(HERE, "speed_error.png"))
+        write_report(lines, speed_error.markdown(config_lines, sweep_lines))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,171 @@
+"""Speed against error: frame time and error against per-pixel truth, per configuration.
+
+Truth is the per-pixel lighting equation on very fine geometry: the reference device (float64)
+with D3DSHADE_PHONG. Two experiments:
+
+* **configurations** on the speed issue's point-light scene: HAL Gouraud (per-vertex lighting,
+  the textbook), HAL Phong (per pixel, d3d9emu's extension) and REF Gouraud, each against REF
+  Phong of the same scene;
+* **tessellation sweep**: one lit, specular sphere (256x256) with 8..128 slices, HAL Gouraud
+  and HAL Phong, each against REF Phong of a 256-slice sphere.
+
+Error is measured over the pixels the truth covers: mean absolute error and the 99th
+percentile in 1/255 steps, and PSNR.
+"""
+import os
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:0] = [os.path.dirname(HERE), HERE]
+
+from d3d9emu import *  # noqa: E402,F401,F403
+
+
+def _median_time(frame, repeats):
+    frame()
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        frame()
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
+def error(img, truth, mask):
+    d = np.abs(img[..., :3].astype(float) - truth[..., :3].astype(float))[mask]
+    mse = float((d ** 2).mean()) if d.size else 0.0
+    return {"mean_err": round(float(d.mean()), 3) if d.size else 0.0,
+            "p99_err": round(float(np.percentile(d, 99)), 1) if d.size else 0.0,
+            "psnr": round(10 * np.log10(255.0 ** 2 / mse), 1) if mse > 0 else float("inf")}
+
+
+def configurations(repeats=9):
+    import run
+    frames, times = {}, {}
+    for name, devtype, shade in (("HAL Gouraud", D3DDEVTYPE_HAL, D3DSHADE_GOURAUD),
+                                 ("HAL Phong", D3DDEVTYPE_HAL, D3DSHADE_PHONG),
+                                 ("REF Gouraud", D3DDEVTYPE_REF, D3DSHADE_GOURAUD),
+                                 ("truth", D3DDEVTYPE_REF, D3DSHADE_PHONG)):
+        dev = run._make_device(800, 600, devtype)
+        dev.set_threads(1)
+        draw = run.build_point_light_scene(dev, shade)
+
+        def frame():
+            draw()
+            frames[name] = dev.GetBackBuffer(0, 0, 0).to_rgba()
+        times[name] = _median_time(frame, repeats if devtype == D3DDEVTYPE_HAL else 1)
+    truth = frames.pop("truth")
+    mask = truth[..., :3].astype(int).sum(-1) != 3 * 255      # not the white clear
+    out = []
+    for name, img in frames.items():
+        line = {"experiment": "point_light", "config": name, "frame_ms": round(times[name] * 1e3, 2)}
+        line.update(error(img, truth, mask))
+        out.append(line)
+    return out
+
+
+def _sphere_scene(dev, slices, shade):
+    sph = D3DXCreateSphere(dev, 1.0, slices, max(2, slices // 2))
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -3.2), D3DXVECTOR3(0, 0, 0),
+                                                    D3DXVECTOR3(0, 1, 0)))
+    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 1.0, 1, 100))
+    m = D3DMATERIAL9()
+    m.Diffuse = D3DXCOLOR(0.8, 0.1, 0.1, 1)
+    m.Ambient = D3DXCOLOR(0.8, 0.1, 0.1, 1)
+    m.Specular = D3DXCOLOR(1, 1, 1, 1)
+    m.Power = 32
+    dev.SetMaterial(m)
+    l = D3DLIGHT9()
+    l.Type = D3DLIGHT_POINT
+    l.Diffuse = l.Specular = D3DXCOLOR(1, 1, 1, 1)
+    l.Ambient = D3DXCOLOR(0.2, 0.2, 0.2, 1)
+    l.Position = D3DXVECTOR3(-2, 2, -3)
+    l.Range = 100
+    l.Attenuation0 = 1
+    dev.SetLight(0, l)
+    dev.LightEnable(0, TRUE)
+    dev.SetRenderState(D3DRS_SPECULARENABLE, TRUE)
+    dev.SetRenderState(D3DRS_SHADEMODE, shade)
+
+    def draw():
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+        sph.DrawSubset(0)
+        return dev.GetBackBuffer(0, 0, 0).to_rgba()
+    return draw
+
+
+def sweep(repeats=9, slices_list=(8, 12, 16, 24, 32, 48, 64, 96, 128), truth_slices=256):
+    import run
+    dev = run._make_device(256, 256, D3DDEVTYPE_REF)
+    truth = _sphere_scene(dev, truth_slices, D3DSHADE_PHONG)()
+    mask = truth[..., :3].any(-1)
+    out = []
+    for shade, label in ((D3DSHADE_GOURAUD, "Gouraud"), (D3DSHADE_PHONG, "Phong")):
+        for slices in slices_list:
+            dev = run._make_device(256, 256, D3DDEVTYPE_HAL)
+            dev.set_threads(1)
+            draw = _sphere_scene(dev, slices, shade)
+            holder = {}
+
+            def frame():
+                holder["img"] = draw()
+            t = _median_time(frame, repeats)
+            line = {"experiment": "sphere_sweep", "shade": label, "slices": slices,
+                    "triangles": 2 * slices * (max(2, slices // 2) - 1), "frame_ms": round(t * 1e3, 3)}
+            line.update(error(holder["img"], truth, mask))
+            out.append(line)
+    return out
+
+
+def markdown(config_lines, sweep_lines):
+    out = ["## Speed against error", "",
+           "Truth: the reference device (float64) lighting every pixel (`D3DSHADE_PHONG`). Errors over "
+           "the covered pixels, in 1/255 steps. Generated by `python bench/run.py --report` "
+           "(see `bench/speed_error.py`).", "",
+           "### Configurations, point-light scene (800x600, one thread)", "",
+           "| configuration | frame ms | mean error | 99th pct | PSNR dB |", "|---|---:|---:|---:|---:|"]
+    for l in config_lines:
+        out.append("| %s | %s | %s | %s | %s |" % (l["config"], l["frame_ms"], l["mean_err"], l["p99_err"], l["psnr"]))
+    out += ["", "### Tessellation sweep: one specular sphere, 256x256, against a 256-slice per-pixel truth", "",
+            "| shade | slices | triangles | frame ms | mean error | 99th pct | PSNR dB |",
+            "|---|---:|---:|---:|---:|---:|---:|"]
+    for l in sweep_lines:
+        out.append("| %s | %d | %d | %s | %s | %s | %s |" % (l["shade"], l["slices"], l["triangles"], l["frame_ms"],
+                                                            l["mean_err"], l["p99_err"], l["psnr"]))
+    out += ["", "![speed against error](speed_error.png)"]
+    return "\n".join(out)
+
+
+def plot(sweep_lines, path):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, marker in (("Gouraud", "o"), ("Phong", "s")):
+        pts = [l for l in sweep_lines if l["shade"] == label]
+        ax.plot([p["frame_ms"] for p in pts], [p["psnr"] for p in pts], marker=marker, label=label)
+        for p in pts:
+            ax.annotate(str(p["slices"]), (p["frame_ms"], p["psnr"]), fontsize=7,
+                        textcoords="offset points", xytext=(3, 3))
+    ax.set_xscale("log")
+    ax.set_xlabel("frame time, ms (HAL, one thread)")
+    ax.set_ylabel("PSNR against per-pixel truth, dB")
+    ax.set_title("Sphere tessellation sweep (labels: slices)")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
+if __name__ == "__main__":
+    import json
+    c = configurations()
+    s = sweep()
+    for l in c + s:
+        print(json.dumps(l))
