@@ -23,6 +23,7 @@
 
 /* state.options bits */
 #define D3D9EMU_OPT_FORCE_GENERIC 0x1
+#define D3D9EMU_OPT_NO_SIMD 0x2        /* the fast paths' portable C loops instead of intrinsics */
 
 /* Where a draw writes. Python keeps the numpy arrays behind these pointers alive. */
 struct d3d9emu_target {

@@ -428,7 +428,6 @@ static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *
     const __mmask16 inside = width >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << width) - 1);
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m512i e[3], ex[3];
-    int32_t ey[3];
     for (int k = 0; k < 3; k++) {
         const int a = k, b = (k + 1) % 3;
         const int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
@@ -438,9 +437,7 @@ static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *
         e[k] = _mm512_sub_epi32(_mm512_set1_epi32((int32_t)e0),
                                 _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)(dy * SUBPIX))));
         ex[k] = _mm512_set1_epi32((int32_t)(dx * SUBPIX));
-        ey[k] = (int32_t)(dx * SUBPIX);
     }
-    (void)ey;
     const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
     const int persp = t->persp && !flat;
     struct tri walk = *t;     /* the row anchors advance as in setup.c's row loop */
@@ -470,6 +467,45 @@ static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *
 /* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
  * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants.
  * One fused loop. */
+/* The fused loop in plain C: the portable twin of fast_loop_avx512, pixel by pixel. */
+static ALWAYS_INLINE void fast_loop_scalar(const struct row *r, const struct tri *t, uint32_t *cp,
+                                           uint32_t *dp, int n, uint32_t amask, const int ztest,
+                                           const int zfunc, const int flat, const int spec,
+                                           const int persp)
+{
+    const int64_t dZ = r->dZ, zmax = r->zmax;
+    const float *v = r->v, *d = r->dv, *f = t->flat;
+    int64_t zacc = r->Zr + dZ * (int64_t)r->i0;
+    for (int i = 0; i < n; i++, zacc += dZ) {
+        int64_t z = zacc >> Z_FRAC;
+        z = z > 0 ? z : 0;
+        z = z < zmax ? z : zmax;
+        const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;
+        const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;
+        const float fi = (float)(r->i0 + i);
+        const float w = persp ? 1.0f / (r->iw + r->diw * fi) : 1.0f;
+        float c[4];
+        for (int j = 0; j < 4; j++) {
+            if (flat) c[j] = f[j];
+            else if (persp) c[j] = (v[j] + d[j] * fi) * w;
+            else c[j] = v[j] + d[j] * fi;
+        }
+        if (spec) {
+            for (int j = 0; j < 3; j++) {
+                if (flat) c[j] += f[4 + j];
+                else if (persp) c[j] += (v[4 + j] + d[4 + j] * fi) * w;
+                else c[j] += v[4 + j] + d[4 + j] * fi;
+            }
+        }
+        const uint32_t px = (to_byte(c[3]) << 24) | (to_byte(c[0]) << 16) | (to_byte(c[1]) << 8) |
+                            to_byte(c[2]) | amask;
+        cp[i] = pass ? px : cp[i];
+        if (ztest) dp[i] = pass ? (zq << 8) | (old & 0xffu) : old;
+    }
+}
+
+/* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
+ * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants. */
 static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, int y, int xl, int xr,
                                     const int ztest, const int zfunc, const int flat, const int spec)
 {
@@ -486,58 +522,16 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
     uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + xl : NULL;
     const int n = xr - xl + 1;
     const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
-    const int64_t dZ = r.dZ, zmax = r.zmax, Zr = r.Zr + dZ * (int64_t)r.i0;
-    const int i0 = r.i0;
-    const float v0 = r.v[0], v1 = r.v[1], v2 = r.v[2], v3 = r.v[3];
-    const float d0 = r.dv[0], d1 = r.dv[1], d2 = r.dv[2], d3 = r.dv[3];
-    const float s0 = r.v[4], s1 = r.v[5], s2 = r.v[6], e0 = r.dv[4], e1 = r.dv[5], e2 = r.dv[6];
-    const float iw = r.iw, diw = r.diw;
-    const float f0 = t->flat[0], f1 = t->flat[1], f2 = t->flat[2], f3 = t->flat[3];
-    const float g0 = t->flat[4], g1 = t->flat[5], g2 = t->flat[6];
-
-#define FAST_LOOP(PERSP)                                                                    \
-    for (int64_t i = 0, zacc = Zr; i < n; i++, zacc += dZ) {                               \
-        int64_t z = zacc >> Z_FRAC;                                                        \
-        z = z > 0 ? z : 0;                                                                 \
-        z = z < zmax ? z : zmax;                                                           \
-        const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;                          \
-        const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;                         \
-        const float fi = (float)(i0 + (int)i);                                             \
-        const float w = PERSP ? 1.0f / (iw + diw * fi) : 1.0f;                             \
-        float c0, c1, c2, c3;                                                              \
-        if (flat) {                                                                        \
-            c0 = f0; c1 = f1; c2 = f2; c3 = f3;                                            \
-        } else if (PERSP) {                                                                \
-            c0 = (v0 + d0 * fi) * w; c1 = (v1 + d1 * fi) * w;                              \
-            c2 = (v2 + d2 * fi) * w; c3 = (v3 + d3 * fi) * w;                              \
-        } else {                                                                           \
-            c0 = v0 + d0 * fi; c1 = v1 + d1 * fi; c2 = v2 + d2 * fi; c3 = v3 + d3 * fi;    \
-        }                                                                                  \
-        if (spec) {                                                                        \
-            if (flat) { c0 += g0; c1 += g1; c2 += g2; }                                    \
-            else if (PERSP) { c0 += (s0 + e0 * fi) * w; c1 += (s1 + e1 * fi) * w;          \
-                              c2 += (s2 + e2 * fi) * w; }                                  \
-            else { c0 += s0 + e0 * fi; c1 += s1 + e1 * fi; c2 += s2 + e2 * fi; }           \
-        }                                                                                  \
-        const uint32_t px = (to_byte(c3) << 24) | (to_byte(c0) << 16) | (to_byte(c1) << 8) | \
-                            to_byte(c2) | amask;                                           \
-        cp[i] = pass ? px : cp[i];                                                         \
-        if (ztest) dp[i] = pass ? (zq << 8) | (old & 0xffu) : old;                         \
-    }
+    const int persp = t->persp && !flat;
 #if HAVE_AVX512
-    (void)v0; (void)v1; (void)v2; (void)v3; (void)d0; (void)d1; (void)d2; (void)d3; (void)s0; (void)s1;
-    (void)s2; (void)e0; (void)e1; (void)e2; (void)iw; (void)diw; (void)f0; (void)f1; (void)f2; (void)f3;
-    (void)g0; (void)g1; (void)g2; (void)Zr; (void)dZ; (void)zmax; (void)i0;
-    if (t->persp && !flat) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
-    else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
-#else
-    if (t->persp && !flat) {
-        FAST_LOOP(1)
-    } else {
-        FAST_LOOP(0)
+    if (!(ctx->state.options & D3D9EMU_OPT_NO_SIMD)) {
+        if (persp) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
+        else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
+        return;
     }
 #endif
-#undef FAST_LOOP
+    if (persp) fast_loop_scalar(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
+    else fast_loop_scalar(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
 }
 
 
@@ -593,16 +587,15 @@ span_fn choose_span(struct context *ctx)
             return span_generic;
         z = fs->zfunc;
     }
-    ctx->small = small_tris[z][fs->flat != 0][fs->specular != 0];
+    ctx->small = ctx->state.options & D3D9EMU_OPT_NO_SIMD ? NULL : small_tris[z][fs->flat != 0][fs->specular != 0];
     return fast_spans[z][fs->flat != 0][fs->specular != 0];
 }
 
 /* One fragment with its final varyings (lines and points): the same stages and arithmetic. */
-void fragment_single(struct context *ctx, int x, int y, double z, float rhw, const float *var)
+void fragment_single(struct context *ctx, int x, int y, double z, const float *var)
 {
     const struct frag_state *fs = &ctx->d.fs;
     const struct d3d9emu_target *tg = &ctx->state.target;
-    (void)rhw;
     if (x < ctx->d.rx0 || x >= ctx->d.rx1 || y < ctx->d.ry0 || y >= ctx->d.ry1) return;
     if (!owns_row(ctx, y)) return;
     ctx->stats.fragments++;

@@ -241,7 +241,7 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
 
 /* fragment.c */
 span_fn choose_span(struct context *ctx);
-void fragment_single(struct context *ctx, int x, int y, double z, float rhw, const float *var);
+void fragment_single(struct context *ctx, int x, int y, double z, const float *var);
 
 /* lines.c */
 void draw_line(struct context *ctx, const struct pvert *a, const struct pvert *b,

@@ -77,7 +77,7 @@ static void raster_line(struct context *ctx, const struct pvert *a, const struct
             }
         }
         int px = (int)(xmajor ? i : j), py = (int)(xmajor ? j : i);
-        fragment_single(ctx, px, py, z, 0.0f, var);
+        fragment_single(ctx, px, py, z, var);
         if (i == last) break;
     }
 }
@@ -135,5 +135,5 @@ void draw_point(struct context *ctx, const struct pvert *p, const float *var)
     if (i1 > d->rx1 - 1) i1 = d->rx1 - 1;
     if (j1 > d->ry1 - 1) j1 = d->ry1 - 1;
     for (int64_t j = j0; j <= j1; j++)
-        for (int64_t i = i0; i <= i1; i++) fragment_single(ctx, (int)i, (int)j, p->sz, p->rhw, var);
+        for (int64_t i = i0; i <= i1; i++) fragment_single(ctx, (int)i, (int)j, p->sz, var);
 }

@@ -21,6 +21,11 @@ def force_generic(dev, on):
         dev._state.options &= ~lib.D3D9EMU_OPT_FORCE_GENERIC
 
 
+def no_simd(dev):
+    """The fast paths' portable C loops (what machines without AVX-512 run)."""
+    dev._state.options |= lib.D3D9EMU_OPT_NO_SIMD
+
+
 def random_scene(dev, seed, zfunc, shade, spec, persp):
     rng = np.random.default_rng(seed)
     dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF204060, 0.6, 0)
@@ -53,13 +58,16 @@ def random_scene(dev, seed, zfunc, shade, spec, persp):
 @pytest.mark.parametrize("persp", [False, True])
 def test_fast_spans_match_generic(zfunc, shade, spec, persp):
     frames = []
-    for generic in (False, True):
+    for generic, scalar in ((False, False), (True, False), (False, True)):
         dev = make_device(100, 80)
         force_generic(dev, generic)
+        if scalar:
+            no_simd(dev)
         frames.append(random_scene(dev, 3, zfunc, shade, spec, persp))
-        assert (dev.stats["fast_spans"] == 0) == generic or zfunc is None
-    assert np.array_equal(frames[0][0], frames[1][0])
-    assert np.array_equal(frames[0][1], frames[1][1])
+        assert (dev.stats["fast_spans"] == 0) == generic
+    for other in frames[1:]:
+        assert np.array_equal(frames[0][0], other[0])
+        assert np.array_equal(frames[0][1], other[1])
 
 
 def test_no_depth_fast_span_matches_generic():
