@@ -17,25 +17,39 @@ struct pool {
     pthread_t thread;
     pthread_mutex_t mu;
     pthread_cond_t cv;
-    int have_job, quit;
+    int quit;
     void (*fn)(void *arg);
     void *arg;
+    atomic_int seq;               /* incremented by each pool_post */
     atomic_int done;
     atomic_int arrived;
     atomic_int generation;
 };
 
+/* After a job the worker polls for the next one for this many pause loops (about 0.1 ms)
+ * before sleeping: a frame's draws follow each other closely, and a wake-up costs more. */
+#define IDLE_SPINS 3000
+
 static void *worker_main(void *p)
 {
     struct pool *pool = p;
+    int last = 0;
     for (;;) {
+        int spins = 0;
+        while (atomic_load_explicit(&pool->seq, memory_order_acquire) == last && spins < IDLE_SPINS) {
+#if defined(__x86_64__) || defined(__i386__)
+            __builtin_ia32_pause();
+#endif
+            spins++;
+        }
         pthread_mutex_lock(&pool->mu);
-        while (!pool->have_job && !pool->quit) pthread_cond_wait(&pool->cv, &pool->mu);
+        while (atomic_load_explicit(&pool->seq, memory_order_acquire) == last && !pool->quit)
+            pthread_cond_wait(&pool->cv, &pool->mu);
         if (pool->quit) {
             pthread_mutex_unlock(&pool->mu);
             return NULL;
         }
-        pool->have_job = 0;
+        last = atomic_load_explicit(&pool->seq, memory_order_acquire);
         void (*fn)(void *) = pool->fn;
         void *arg = pool->arg;
         pthread_mutex_unlock(&pool->mu);
@@ -78,7 +92,7 @@ void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg)
     pool->fn = fn;
     pool->arg = arg;
     atomic_store(&pool->done, 0);
-    pool->have_job = 1;
+    atomic_fetch_add_explicit(&pool->seq, 1, memory_order_release);
     pthread_cond_signal(&pool->cv);
     pthread_mutex_unlock(&pool->mu);
 }
