@@ -196,6 +196,32 @@ def test_local_and_non_local_viewer(dev):
     assert close(s[0], (0.590490,) * 4), s
 
 
+def test_all_zero_attenuation_is_finite(dev):
+    # Two point lights at the eye with Attenuation0 = 1 = 2 = 0: 1/0 is clamped to FLT_MAX
+    # (DXVK, spec §3.2), A = FLT_MAX for both. Vertex (0,0,5), N.L = 1, N.H = 1 (non-local).
+    # Material: Cd = (0, 0.5, 0, 1), Ca = (0, 0, 0.5, 1), Cs = (0, 1, 0, 1), Ce = (0.25, 0, 0, 0).
+    # red   = Ce.r + Ca.r (La + La) A + Cd.r (Ld + Ld) A = 0.25 + 0 + 0 = 0.25 (a zero material
+    #         channel takes nothing from the lights, however bright; no 0 * inf = NaN)
+    # green = 0 + 0 + 0.5 * 2 FLT_MAX -> clamped 1;  blue = 0.5 * 2 FLT_MAX -> 1;  alpha Cd.a = 1
+    # specular = Cs * (Ls + Ls) A = (0, huge, 0, huge) -> (0, 1, 0, 1).
+    light = dict(type=D3DLIGHT_POINT, diffuse=WHITE, specular=WHITE, ambient=WHITE, position=(0, 0, 0),
+                 range=100)
+    mat = material(diffuse=(0, 0.5, 0, 1), ambient=(0, 0, 0.5, 1), specular=(0, 1, 0, 1),
+                   emissive=(0.25, 0, 0, 0), power=1.0)
+    setup(dev, [light, light], mat, specularenable=True, localviewer=False)
+    d, s = lit(dev, [(0, 0, 5)], [(0, 0, -1)])
+    assert close(d[0], (0.25, 1, 1, 1)), d
+    assert close(s[0], (0, 1, 0, 1)), s
+    # and the same through the rasterizer: a lit triangle, no NaN reaching the 8-bit frame
+    # (red 0.25 * 255 = 63.75 -> 64, green 1 + specular green -> 255, blue 255)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    clear(dev, 0xFF000000)
+    tri = np.array([(-1, -1, 0.5, 0, 0, -1), (-1, 3, 0.5, 0, 0, -1), (3, -1, 0.5, 0, 0, -1)], np.float32)
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, tri, 24)
+    assert tuple(frame(dev)[16, 16]) == (64, 255, 255, 255)
+
+
 @pytest.mark.parametrize("length", [1.0, 10.0, 0.01])
 def test_unnormalised_light_direction(dev, length):
     # Direction is normalised (spec §3.1): Direction (0,0,L) for any L > 0 is (0,0,1), so the
