@@ -145,6 +145,16 @@ def ortho_lh(w, h, zn, zf):
     return m
 
 
+def perspective_fov_lh(fovy, aspect, zn, zf):
+    """D3DXMatrixPerspectiveFovLH written out."""
+    ys = 1.0 / np.tan(fovy / 2)
+    m = np.zeros((4, 4))
+    m[0, 0], m[1, 1] = ys / aspect, ys
+    m[2, 2], m[2, 3] = zf / (zf - zn), 1.0
+    m[3, 2] = -zn * zf / (zf - zn)
+    return m
+
+
 def scaling(sx, sy, sz):
     return np.diag([sx, sy, sz, 1.0])
 
