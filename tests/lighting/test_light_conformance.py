@@ -56,7 +56,12 @@ def random_view(rng):
     up = random_unit(rng)
     while abs(up @ eye) / np.linalg.norm(eye) > 0.95:
         up = random_unit(rng)
-    return look_at_lh(eye, rng.uniform(-1, 1, 3), up)
+    view = look_at_lh(eye, rng.uniform(-1, 1, 3), up)
+    if rng.random() < 0.15:
+        # not a rigid view: light directions go through View3 as is (spec §3.1), normals
+        # through the inverse transpose of World x View
+        view = view @ np.diag([*rng.uniform(0.5, 2.0, 3), 1.0])
+    return view
 
 
 def random_color(rng, lo=0.0, hi=1.5, negative=0.0):
@@ -67,39 +72,40 @@ def random_color(rng, lo=0.0, hi=1.5, negative=0.0):
 
 
 def random_light(rng, kind):
+    """Every member is set, whatever the type: a directional light must ignore Position, Range,
+    attenuation and the cone, a point light the Direction and the cone."""
     light = dict(type=kind, diffuse=random_color(rng, negative=0.1),
                  specular=random_color(rng, negative=0.1),
                  ambient=random_color(rng, 0.0, 0.6, negative=0.05))
     direction = random_unit(rng) * rng.choice([1.0, rng.uniform(0.05, 20)])
     light["direction"] = tuple(direction)
     light["position"] = tuple(random_unit(rng) * rng.uniform(0, 7))
-    if kind != DIRECTIONAL:
-        light["range"] = rng.choice([1000.0, rng.uniform(1.0, 12.0)])
-        a = rng.uniform(0, 1, 3) * (rng.random(3) < 0.6) * (1.0, 0.4, 0.08)
-        if a[0] < 0.25:                       # keep 1/(a0 + a1 d + a2 d^2) <= 4 (no cancellation
-            a[0] = rng.uniform(0.25, 1.0)     # of huge terms); the huge case is a hard case
-        light["att0"], light["att1"], light["att2"] = a
-    if kind == SPOT:
-        phi = rng.uniform(0.7, np.pi)   # leaves room for cos(Theta/2) - cos(Phi/2) >= 0.02
-        if rng.random() < 0.15:
-            theta = phi                       # hard-edged cone
-        else:
+    light["range"] = rng.choice([1000.0, rng.uniform(1.0, 12.0)])
+    a = rng.uniform(0, 1, 3) * (rng.random(3) < 0.6) * (1.0, 0.4, 0.08)
+    if a[0] < 0.25:                           # keep 1/(a0 + a1 d + a2 d^2) <= 4 (no cancellation
+        a[0] = rng.uniform(0.25, 1.0)         # of huge terms); the huge case is a hard case
+    light["att0"], light["att1"], light["att2"] = a
+    phi = rng.uniform(0.7, np.pi)             # leaves room for cos(Theta/2) - cos(Phi/2) >= 0.02
+    if rng.random() < 0.15:
+        theta = phi                           # hard-edged cone
+    else:
+        theta = rng.uniform(0, phi)
+        while np.cos(theta / 2) - np.cos(phi / 2) < 0.02:
             theta = rng.uniform(0, phi)
-            while np.cos(theta / 2) - np.cos(phi / 2) < 0.02:
-                theta = rng.uniform(0, phi)
-        light["theta"], light["phi"] = theta, phi
-        light["falloff"] = rng.choice([0.0, 1.0, rng.uniform(0.2, 4.0)])
+    light["theta"], light["phi"] = theta, phi
+    light["falloff"] = rng.choice([0.0, 1.0, rng.uniform(0.2, 4.0)])
+    if kind == SPOT and rng.random() < 0.7:
         # aim the cone at the object most of the time so the cone edges are crossed
-        if rng.random() < 0.7:
-            p = np.asarray(light["position"])
-            light["direction"] = tuple((rng.uniform(-1, 1, 3) - p) * rng.uniform(0.2, 5))
+        p = np.asarray(light["position"])
+        light["direction"] = tuple((rng.uniform(-1, 1, 3) - p) * rng.uniform(0.2, 5))
     return light
 
 
 def random_material(rng):
     def col():
         return tuple(rng.uniform(0, 2, 4) * (rng.random(4) < 0.85))
-    power = rng.choice([0.0, rng.uniform(0.2, 1.0), rng.uniform(1, 8), rng.uniform(8, 120)])
+    power = rng.choice([0.0, rng.uniform(0.2, 1.0), rng.uniform(1, 8), rng.uniform(8, 120),
+                       rng.uniform(-2, -0.1)])     # negative Power is accepted (spec §3.7)
     return dict(diffuse=col(), ambient=col(), specular=col(), emissive=tuple(rng.uniform(0, 0.6, 4)),
                 power=power)
 
