@@ -2,14 +2,22 @@
  *
  * Consumes: one row span [xl, xr] of a set-up triangle (setup.c), or single fragments from
  * lines.c. Produces: pixels in the colour and depth targets.
- * A span is processed in batches of BATCH fragments, one stage at a time over the batch, so
- * the loops vectorise: depth (early, before any colour work), colour from the varyings,
- * alpha test, depth write, blend and colour write. span_impl is written once; the generic span
- * calls it with the draw's state read at run time, each fast path with some of that state as
- * compile-time constants. The arithmetic is the same, so forcing the generic path
- * (D3D9EMU_OPT_FORCE_GENERIC) gives bit-identical frames.
+ * Two shapes of loop share one set of per-pixel formulas (row_setup, depth_at, to_byte,
+ * output_pixel): the generic span works in batches of BATCH fragments, one stage at a time
+ * (depth first, then colour only where the depth test passed, alpha test, depth write,
+ * blend, write), and handles every state; the fast spans fuse the stages into one loop per
+ * pixel for the common states (D24 depth test and write, no alpha test or blend, all
+ * channels), with the state as compile-time constants so the loop vectorises. Each pixel's
+ * arithmetic is the same in both, so forcing the generic path (D3D9EMU_OPT_FORCE_GENERIC)
+ * gives bit-identical frames.
  */
 #include "internal.h"
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define HAVE_AVX512 1
+#else
+#define HAVE_AVX512 0
+#endif
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
 
@@ -47,9 +55,54 @@ static ALWAYS_INLINE uint32_t quantize_depth(double z, double scale)
     return (uint32_t)(sat_d(z) * scale + 0.5);
 }
 
-static ALWAYS_INLINE uint32_t to_unorm8(float c)
+/* Float colour channel to 8 bits: round to nearest of the clamped value (spec §2.9, §10 row
+ * 10), written so it vectorises (clamp by comparisons, NaN -> 0, then truncate). */
+static ALWAYS_INLINE uint32_t to_byte(float c)
 {
-    return (uint32_t)(sat(c) * 255.0f + 0.5f);
+    float x = c * 255.0f + 0.5f;
+    x = x > 0.0f ? x : 0.0f;
+    x = x < 255.5f ? x : 255.5f;
+    return (uint32_t)(int32_t)x;
+}
+
+/* Per-span view of the row: values at the anchor column and the span's offset from it. Pixel
+ * k of the row's walk (x = col0 + k) is interpolated from the anchor, whatever the span. */
+struct row {
+    int i0;                      /* xl - col0 */
+    double zrow, dzdx;
+    int zint;
+    int64_t Zr, dZ, zmax;
+    float iw, diw;
+    float v[MAXV], dv[MAXV];
+};
+
+static ALWAYS_INLINE void row_setup(const struct tri *t, int xl, int nvary, struct row *r)
+{
+    r->i0 = xl - t->col0;
+    r->zrow = t->rz;
+    r->dzdx = t->dzdx;
+    r->zint = t->zint;
+    r->Zr = t->Z;
+    r->dZ = t->dZx;
+    r->zmax = t->zmax;
+    r->iw = (float)t->riw;
+    r->diw = t->diwdx;
+    for (int j = 0; j < nvary; j++) {
+        r->v[j] = (float)t->rv[j];
+        r->dv[j] = t->dadx[j];
+    }
+}
+
+/* The quantised depth of pixel i of the row (unorm formats). */
+static ALWAYS_INLINE uint32_t depth_at(const struct row *r, int i, double scale)
+{
+    if (r->zint) {
+        int64_t z = (r->Zr + r->dZ * (int64_t)i) >> Z_FRAC;
+        z = z > 0 ? z : 0;
+        z = z < r->zmax ? z : r->zmax;
+        return (uint32_t)z;
+    }
+    return quantize_depth(r->zrow + r->dzdx * (double)i, scale);
 }
 
 /* Blend factor f for the four channels (spec digest §2.6). */
@@ -111,8 +164,8 @@ static ALWAYS_INLINE uint32_t output_pixel(const struct frag_state *fs, int blen
     } else {
         o[0] = c[0]; o[1] = c[1]; o[2] = c[2]; o[3] = c[3];
     }
-    uint32_t a = fs->dest_has_alpha ? to_unorm8(o[3]) : 0xffu;
-    uint32_t p = (a << 24) | (to_unorm8(o[0]) << 16) | (to_unorm8(o[1]) << 8) | to_unorm8(o[2]);
+    uint32_t a = fs->dest_has_alpha ? to_byte(o[3]) : 0xffu;
+    uint32_t p = (a << 24) | (to_byte(o[0]) << 16) | (to_byte(o[1]) << 8) | to_byte(o[2]);
     return (p & ~fs->keep_mask) | (old & fs->keep_mask);
 }
 
@@ -123,69 +176,50 @@ static ALWAYS_INLINE int alpha_passes(const struct frag_state *fs, float a)
     return compare(fs->alphafunc, (uint32_t)a8, (uint32_t)fs->alpharef);
 }
 
-static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, int y, int xl, int xr,
-                                    const int ztest, const int zwrite, const int zfunc,
-                                    const int dclass, const int flat, const int spec,
-                                    const int alphatest, const int blend, const int plain_write,
-                                    const int phong)
+/* Generic span: every state, in batches. */
+static void span_generic(struct context *ctx, const struct tri *t, int y, int xl, int xr)
 {
     const struct frag_state *fs = &ctx->d.fs;
     const struct d3d9emu_target *tg = &ctx->state.target;
+    const int ztest = fs->ztest, zwrite = fs->zwrite, zfunc = fs->zfunc, dclass = fs->dclass;
+    const int phong = ctx->d.phong, flat = fs->flat, spec = fs->specular && !phong;
+    const int persp = t->persp;
     uint32_t *crow = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch);
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     const double scale = fs->zscale;
-    const double dzdx = t->dzdx;
-    const double zrow = t->z0 + dzdx * ((double)xl - t->ox) + t->dzdy * ((double)y - t->oy);
-    const int persp = t->persp;
-    const double rx = (double)xl - t->ox, ry = (double)y - t->oy;
-    const float iwrow = (float)((double)t->iw0 + (double)t->diwdx * rx + (double)t->diwdy * ry);
-    const float diw = t->diwdx;
     const int nc = phong ? ctx->d.nv : (spec ? 8 : 4);
-    float vrow[MAXV], dv[MAXV];
-    for (int j = 0; j < nc; j++) {
-        vrow[j] = (float)((double)t->a0[j] + (double)t->dadx[j] * rx + (double)t->dady[j] * ry);
-        dv[j] = t->dadx[j];
-    }
+    struct row r;
+    row_setup(t, xl, nc, &r);
 
+    ctx->stats.generic_spans++;
     ctx->stats.fragments += (uint64_t)(xr - xl + 1);
     for (int xc = xl; xc <= xr; xc += BATCH) {
         const int n = xr - xc + 1 < BATCH ? xr - xc + 1 : BATCH;
-        const int off = xc - xl;
+        const int off = xc - xl + r.i0;        /* walk index of the batch's first pixel */
         uint8_t m[BATCH];
         uint32_t zq[BATCH];
         float zf[BATCH];
         int any = 0;
 
         if (ztest) {
-            if (dclass == DEPTH_16) {
-                const uint16_t *dp = (const uint16_t *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zq[i] = quantize_depth(zrow + dzdx * (double)(off + i), scale);
-                    m[i] = (uint8_t)compare(zfunc, zq[i], dp[i]);
-                    any |= m[i];
-                }
-            } else if (dclass == DEPTH_24) {
-                const uint32_t *dp = (const uint32_t *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zq[i] = quantize_depth(zrow + dzdx * (double)(off + i), scale);
-                    m[i] = (uint8_t)compare(zfunc, zq[i], dp[i] >> 8);
-                    any |= m[i];
-                }
-            } else if (dclass == DEPTH_32) {
-                const uint32_t *dp = (const uint32_t *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zq[i] = quantize_depth(zrow + dzdx * (double)(off + i), scale);
-                    m[i] = (uint8_t)compare(zfunc, zq[i], dp[i]);
-                    any |= m[i];
-                }
-            } else {
+            if (dclass == DEPTH_32F) {
                 const float *dp = (const float *)drow + xc;
                 for (int i = 0; i < n; i++) {
-                    double z = sat_d(zrow + dzdx * (double)(off + i));
-                    zf[i] = (float)z;
+                    zf[i] = (float)sat_d(r.zrow + r.dzdx * (double)(off + i));
                     m[i] = (uint8_t)compare_f(zfunc, zf[i], dp[i]);
                     any |= m[i];
                 }
+            } else {
+                for (int i = 0; i < n; i++) zq[i] = depth_at(&r, off + i, scale);
+                if (dclass == DEPTH_16) {
+                    const uint16_t *dp = (const uint16_t *)drow + xc;
+                    for (int i = 0; i < n; i++) m[i] = (uint8_t)compare(zfunc, zq[i], dp[i]);
+                } else {
+                    const uint32_t *dp = (const uint32_t *)drow + xc;
+                    const int shift = dclass == DEPTH_24 ? 8 : 0;
+                    for (int i = 0; i < n; i++) m[i] = (uint8_t)compare(zfunc, zq[i], dp[i] >> shift);
+                }
+                for (int i = 0; i < n; i++) any |= m[i];
             }
             if (!any) continue;
         } else {
@@ -194,43 +228,45 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
 
         /* colour from the varyings */
         float c[4][BATCH];
-        float sp[3][BATCH];
         if (phong) {
             for (int i = 0; i < n; i++) {
                 if (!m[i]) continue;
-                float w = persp ? 1.0f / (iwrow + diw * (float)(off + i)) : 1.0f;
+                float w = persp ? 1.0f / (r.iw + r.diw * (float)(off + i)) : 1.0f;
                 float p[MAXV], o[4];
-                for (int j = 0; j < nc; j++) p[j] = (vrow[j] + dv[j] * (float)(off + i)) * w;
+                for (int j = 0; j < nc; j++) p[j] = (r.v[j] + r.dv[j] * (float)(off + i)) * w;
                 phong_pixel(&ctx->d, p, o);
                 c[0][i] = o[0]; c[1][i] = o[1]; c[2][i] = o[2]; c[3][i] = o[3];
             }
-        } else if (flat) {
-            for (int j = 0; j < 4; j++)
-                for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
-            if (spec)
-                for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
-        } else if (persp) {
-            float w[BATCH];
-            for (int i = 0; i < n; i++) w[i] = 1.0f / (iwrow + diw * (float)(off + i));
-            for (int j = 0; j < 4; j++)
-                for (int i = 0; i < n; i++) c[j][i] = (vrow[j] + dv[j] * (float)(off + i)) * w[i];
-            if (spec)
-                for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++)
-                        sp[j][i] = (vrow[4 + j] + dv[4 + j] * (float)(off + i)) * w[i];
         } else {
-            for (int j = 0; j < 4; j++)
-                for (int i = 0; i < n; i++) c[j][i] = vrow[j] + dv[j] * (float)(off + i);
+            float sp[3][BATCH];
+            if (flat) {
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
+                if (spec)
+                    for (int j = 0; j < 3; j++)
+                        for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
+            } else if (persp) {
+                float w[BATCH];
+                for (int i = 0; i < n; i++) w[i] = 1.0f / (r.iw + r.diw * (float)(off + i));
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < n; i++) c[j][i] = (r.v[j] + r.dv[j] * (float)(off + i)) * w[i];
+                if (spec)
+                    for (int j = 0; j < 3; j++)
+                        for (int i = 0; i < n; i++)
+                            sp[j][i] = (r.v[4 + j] + r.dv[4 + j] * (float)(off + i)) * w[i];
+            } else {
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < n; i++) c[j][i] = r.v[j] + r.dv[j] * (float)(off + i);
+                if (spec)
+                    for (int j = 0; j < 3; j++)
+                        for (int i = 0; i < n; i++) sp[j][i] = r.v[4 + j] + r.dv[4 + j] * (float)(off + i);
+            }
             if (spec)
                 for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++) sp[j][i] = vrow[4 + j] + dv[4 + j] * (float)(off + i);
+                    for (int i = 0; i < n; i++) c[j][i] += sp[j][i];
         }
-        if (spec)
-            for (int j = 0; j < 3; j++)
-                for (int i = 0; i < n; i++) c[j][i] += sp[j][i];
 
-        if (alphatest) {
+        if (fs->alphatest) {
             any = 0;
             for (int i = 0; i < n; i++) {
                 m[i] &= (uint8_t)alpha_passes(fs, c[3][i]);
@@ -260,67 +296,305 @@ static ALWAYS_INLINE void span_impl(struct context *ctx, const struct tri *t, in
         }
 
         uint32_t *cp = crow + xc;
-        if (plain_write) {
-            /* no blend, all channels written, A8R8G8B8 or X8R8G8B8 */
+        if (!fs->blend && fs->writemask == 0xf) {
+            /* output_pixel without blend or mask, in a form that vectorises */
             const uint32_t amask = fs->dest_has_alpha ? 0u : 0xff000000u;
             for (int i = 0; i < n; i++) {
-                uint32_t p = (to_unorm8(c[3][i]) << 24) | (to_unorm8(c[0][i]) << 16) |
-                             (to_unorm8(c[1][i]) << 8) | to_unorm8(c[2][i]);
-                if (m[i]) cp[i] = p | amask;
+                uint32_t px = (to_byte(c[3][i]) << 24) | (to_byte(c[0][i]) << 16) |
+                              (to_byte(c[1][i]) << 8) | to_byte(c[2][i]) | amask;
+                cp[i] = m[i] ? px : cp[i];
             }
         } else {
             for (int i = 0; i < n; i++) {
                 if (!m[i]) continue;
                 float px[4] = {c[0][i], c[1][i], c[2][i], c[3][i]};
-                cp[i] = output_pixel(fs, blend, px, cp[i]);
+                cp[i] = output_pixel(fs, fs->blend, px, cp[i]);
             }
         }
     }
 }
 
-static void span_generic(struct context *ctx, const struct tri *t, int y, int xl, int xr)
+#if HAVE_AVX512
+/* The fused loop of span_fast, 16 pixels per step with AVX-512; the tail is a lane mask, so
+ * short spans need no scalar epilogue. Every operation is the scalar loop's, in the same
+ * order (no FMA), so the pixels are bit-identical to it and to span_generic. */
+static ALWAYS_INLINE __mmask16 depth_mask(const int zfunc, __m512i a, __m512i b)
 {
-    const struct frag_state *fs = &ctx->d.fs;
-    ctx->stats.generic_spans++;
-    const int phong = ctx->d.phong;
-    span_impl(ctx, t, y, xl, xr, fs->ztest, fs->zwrite, fs->zfunc, fs->dclass, fs->flat,
-              fs->specular && !phong, fs->alphatest, fs->blend, 0, phong);
-}
-
-/* Fast paths: the textbook states (depth LESSEQUAL or LESS on D24, write on, no alpha test,
- * no blend, all channels written), Gouraud or flat, with or without specular. */
-#define FAST_SPAN(name, zfunc, flat, spec)                                              \
-    static void name(struct context *ctx, const struct tri *t, int y, int xl, int xr)   \
-    {                                                                                  \
-        ctx->stats.fast_spans++;                                                       \
-        span_impl(ctx, t, y, xl, xr, 1, 1, zfunc, DEPTH_24, flat, spec, 0, 0, 1, 0);   \
+    switch (zfunc) {
+    case D3DCMP_NEVER: return 0;
+    case D3DCMP_LESS: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_LT);
+    case D3DCMP_EQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_EQ);
+    case D3DCMP_LESSEQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_LE);
+    case D3DCMP_GREATER: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_NLE);
+    case D3DCMP_NOTEQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_NE);
+    case D3DCMP_GREATEREQUAL: return _mm512_cmp_epu32_mask(a, b, _MM_CMPINT_NLT);
+    default: return 0xffff;
     }
-FAST_SPAN(span_le_gouraud, D3DCMP_LESSEQUAL, 0, 0)
-FAST_SPAN(span_le_gouraud_spec, D3DCMP_LESSEQUAL, 0, 1)
-FAST_SPAN(span_le_flat, D3DCMP_LESSEQUAL, 1, 0)
-FAST_SPAN(span_less_gouraud, D3DCMP_LESS, 0, 0)
-FAST_SPAN(span_less_gouraud_spec, D3DCMP_LESS, 0, 1)
-
-static void span_nodepth_gouraud(struct context *ctx, const struct tri *t, int y, int xl, int xr)
-{
-    ctx->stats.fast_spans++;
-    span_impl(ctx, t, y, xl, xr, 0, 0, D3DCMP_ALWAYS, DEPTH_NONE, 0, 0, 0, 0, 1, 0);
 }
+
+static ALWAYS_INLINE __m512i to_byte16(__m512 c)
+{
+    __m512 x = _mm512_add_ps(_mm512_mul_ps(c, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f));
+    x = _mm512_max_ps(x, _mm512_setzero_ps());          /* NaN -> 0, like to_byte */
+    x = _mm512_min_ps(x, _mm512_set1_ps(255.5f));
+    return _mm512_cvttps_epi32(x);
+}
+
+/* The shading of one block of 16 horizontally adjacent pixels, walk index k0 .. k0 + 15 of
+ * the row r (x = col0 + k), for the lanes in live. */
+static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint32_t *cp, uint32_t *dp,
+                                  int k0, __mmask16 live, uint32_t amask, const int ztest,
+                                  const int zfunc, const int flat, const int spec, const int persp)
+{
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __mmask16 pass = live;
+    __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
+    if (ztest) {
+        const int64_t zb = r->Zr + r->dZ * (int64_t)k0;
+        const int64_t hb = zb >> Z_FRAC, lb = zb & ((1ll << Z_FRAC) - 1);
+        if (r->dZ > -(1ll << 26) && r->dZ < (1ll << 26) && hb > -(1ll << 30) && hb < (1ll << 30) &&
+            r->zmax < (1ll << 30)) {
+            /* The same integers in 32-bit lanes: (zb + dZ l) >> 24 = hb + ((lb + dZ l) >> 24),
+             * exact while 15 |dZ| + 2^24 < 2^31 - the usual case, depth changing slowly. */
+            const __m512i t = _mm512_add_epi32(_mm512_set1_epi32((int32_t)lb),
+                                               _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)r->dZ)));
+            __m512i z = _mm512_add_epi32(_mm512_srai_epi32(t, Z_FRAC), _mm512_set1_epi32((int32_t)hb));
+            z = _mm512_max_epi32(z, _mm512_setzero_si512());
+            zq = _mm512_min_epi32(z, _mm512_set1_epi32((int32_t)r->zmax));
+        } else {
+            const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+            const __m512i dz = _mm512_set1_epi64(r->dZ), zmax = _mm512_set1_epi64(r->zmax);
+            const __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(zb), _mm512_mullo_epi64(lane64, dz));
+            const __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
+            __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
+            __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
+            zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
+        }
+        old = _mm512_maskz_loadu_epi32(live, dp);
+        pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
+    }
+    if (!pass) return;
+    const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(k0)));
+    const __m512 one = _mm512_set1_ps(1.0f);
+    __m512 w = one;
+    if (persp && !flat)
+        w = _mm512_div_ps(one, _mm512_add_ps(_mm512_set1_ps(r->iw), _mm512_mul_ps(_mm512_set1_ps(r->diw), fi)));
+    __m512 c[4];
+    for (int j = 0; j < 4; j++) {
+        const __m512 v = _mm512_set1_ps(flat ? t->flat[j] : r->v[j]), d = _mm512_set1_ps(r->dv[j]);
+        if (flat) c[j] = v;
+        else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w);
+        else c[j] = _mm512_add_ps(v, _mm512_mul_ps(d, fi));
+    }
+    if (spec) {
+        for (int j = 0; j < 3; j++) {
+            const __m512 v = _mm512_set1_ps(r->v[4 + j]), d = _mm512_set1_ps(r->dv[4 + j]);
+            __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
+                      : persp ? _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w)
+                              : _mm512_add_ps(v, _mm512_mul_ps(d, fi));
+            c[j] = _mm512_add_ps(c[j], sj);
+        }
+    }
+    __m512i px = _mm512_or_si512(_mm512_slli_epi32(to_byte16(c[3]), 24), _mm512_slli_epi32(to_byte16(c[0]), 16));
+    px = _mm512_or_si512(px, _mm512_slli_epi32(to_byte16(c[1]), 8));
+    px = _mm512_or_si512(_mm512_or_si512(px, to_byte16(c[2])), _mm512_set1_epi32((int)amask));
+    _mm512_mask_storeu_epi32(cp, pass, px);
+    if (ztest)
+        _mm512_mask_storeu_epi32(dp, pass, _mm512_or_si512(_mm512_slli_epi32(zq, 8),
+                                                           _mm512_and_si512(old, _mm512_set1_epi32(0xff))));
+}
+
+static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri *t, uint32_t *cp,
+                                           uint32_t *dp, int n, uint32_t amask, const int ztest,
+                                           const int zfunc, const int flat, const int spec,
+                                           const int persp)
+{
+    for (int i = 0; i < n; i += 16) {
+        const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
+        shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, spec, persp);
+    }
+}
+
+/* Small triangles (bounding box within 16 x 16 pixels): per row, the coverage of 16 lanes
+ * from the three exact edge functions (32-bit: |E| < 2^25 inside such a box), then shade16.
+ * The edges are the clockwise triangle's, E = dx (Y - ay) - dy (X - ax), covered when
+ * E - bias >= 0 with bias 0 on top-left edges and 1 elsewhere, exactly as setup.c's walk. */
+static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *t, const int64_t X[3],
+                                         const int64_t Y[3], int row0, int row1, const int ztest,
+                                         const int zfunc, const int flat, const int spec)
+{
+    const struct d3d9emu_target *tg = &ctx->state.target;
+    const int col0 = t->col0, width = ctx->d.rx1 - col0;
+    const __mmask16 inside = width >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << width) - 1);
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m512i e[3], ex[3];
+    int32_t ey[3];
+    for (int k = 0; k < 3; k++) {
+        const int a = k, b = (k + 1) % 3;
+        const int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
+        const int top_left = dy < 0 || (dy == 0 && dx > 0);
+        const int64_t e0 = dx * ((int64_t)row0 * SUBPIX - Y[a]) - dy * ((int64_t)col0 * SUBPIX - X[a])
+                         - (top_left ? 0 : 1);
+        e[k] = _mm512_sub_epi32(_mm512_set1_epi32((int32_t)e0),
+                                _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)(dy * SUBPIX))));
+        ex[k] = _mm512_set1_epi32((int32_t)(dx * SUBPIX));
+        ey[k] = (int32_t)(dx * SUBPIX);
+    }
+    (void)ey;
+    const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
+    const int persp = t->persp && !flat;
+    struct tri walk = *t;     /* the row anchors advance as in setup.c's row loop */
+    for (int y = row0; y <= row1; y++) {
+        __mmask16 live = inside & _mm512_cmpge_epi32_mask(e[0], _mm512_setzero_si512()) &
+                         _mm512_cmpge_epi32_mask(e[1], _mm512_setzero_si512()) &
+                         _mm512_cmpge_epi32_mask(e[2], _mm512_setzero_si512());
+        if (live && owns_row(ctx, y)) {
+            struct row r;
+            row_setup(&walk, col0, spec ? 8 : 4, &r);
+            uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + col0;
+            uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + col0 : NULL;
+            ctx->stats.fast_spans++;
+            ctx->stats.fragments += (uint64_t)__builtin_popcount(live);
+            if (persp) shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, spec, 1);
+            else shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, spec, 0);
+        }
+        for (int k = 0; k < 3; k++) e[k] = _mm512_add_epi32(e[k], ex[k]);
+        walk.rz += walk.dzdy;
+        walk.Z += walk.dZy;
+        walk.riw += walk.diwdy;
+        for (int j = 0; j < (spec ? 8 : 4); j++) walk.rv[j] += walk.dady[j];
+    }
+}
+#endif
+
+/* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
+ * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants.
+ * One fused loop. */
+static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, int y, int xl, int xr,
+                                    const int ztest, const int zfunc, const int flat, const int spec)
+{
+    const struct d3d9emu_target *tg = &ctx->state.target;
+    struct row r;
+    row_setup(t, xl, spec ? 8 : 4, &r);
+    if (ztest && !r.zint) {         /* a degenerate sliver: the generic loop's double depth */
+        span_generic(ctx, t, y, xl, xr);
+        return;
+    }
+    ctx->stats.fast_spans++;
+    ctx->stats.fragments += (uint64_t)(xr - xl + 1);
+    uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + xl;
+    uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + xl : NULL;
+    const int n = xr - xl + 1;
+    const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
+    const int64_t dZ = r.dZ, zmax = r.zmax, Zr = r.Zr + dZ * (int64_t)r.i0;
+    const int i0 = r.i0;
+    const float v0 = r.v[0], v1 = r.v[1], v2 = r.v[2], v3 = r.v[3];
+    const float d0 = r.dv[0], d1 = r.dv[1], d2 = r.dv[2], d3 = r.dv[3];
+    const float s0 = r.v[4], s1 = r.v[5], s2 = r.v[6], e0 = r.dv[4], e1 = r.dv[5], e2 = r.dv[6];
+    const float iw = r.iw, diw = r.diw;
+    const float f0 = t->flat[0], f1 = t->flat[1], f2 = t->flat[2], f3 = t->flat[3];
+    const float g0 = t->flat[4], g1 = t->flat[5], g2 = t->flat[6];
+
+#define FAST_LOOP(PERSP)                                                                    \
+    for (int64_t i = 0, zacc = Zr; i < n; i++, zacc += dZ) {                               \
+        int64_t z = zacc >> Z_FRAC;                                                        \
+        z = z > 0 ? z : 0;                                                                 \
+        z = z < zmax ? z : zmax;                                                           \
+        const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;                          \
+        const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;                         \
+        const float fi = (float)(i0 + (int)i);                                             \
+        const float w = PERSP ? 1.0f / (iw + diw * fi) : 1.0f;                             \
+        float c0, c1, c2, c3;                                                              \
+        if (flat) {                                                                        \
+            c0 = f0; c1 = f1; c2 = f2; c3 = f3;                                            \
+        } else if (PERSP) {                                                                \
+            c0 = (v0 + d0 * fi) * w; c1 = (v1 + d1 * fi) * w;                              \
+            c2 = (v2 + d2 * fi) * w; c3 = (v3 + d3 * fi) * w;                              \
+        } else {                                                                           \
+            c0 = v0 + d0 * fi; c1 = v1 + d1 * fi; c2 = v2 + d2 * fi; c3 = v3 + d3 * fi;    \
+        }                                                                                  \
+        if (spec) {                                                                        \
+            if (flat) { c0 += g0; c1 += g1; c2 += g2; }                                    \
+            else if (PERSP) { c0 += (s0 + e0 * fi) * w; c1 += (s1 + e1 * fi) * w;          \
+                              c2 += (s2 + e2 * fi) * w; }                                  \
+            else { c0 += s0 + e0 * fi; c1 += s1 + e1 * fi; c2 += s2 + e2 * fi; }           \
+        }                                                                                  \
+        const uint32_t px = (to_byte(c3) << 24) | (to_byte(c0) << 16) | (to_byte(c1) << 8) | \
+                            to_byte(c2) | amask;                                           \
+        cp[i] = pass ? px : cp[i];                                                         \
+        if (ztest) dp[i] = pass ? (zq << 8) | (old & 0xffu) : old;                         \
+    }
+#if HAVE_AVX512
+    (void)v0; (void)v1; (void)v2; (void)v3; (void)d0; (void)d1; (void)d2; (void)d3; (void)s0; (void)s1;
+    (void)s2; (void)e0; (void)e1; (void)e2; (void)iw; (void)diw; (void)f0; (void)f1; (void)f2; (void)f3;
+    (void)g0; (void)g1; (void)g2; (void)Zr; (void)dZ; (void)zmax; (void)i0;
+    if (t->persp && !flat) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
+    else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
+#else
+    if (t->persp && !flat) {
+        FAST_LOOP(1)
+    } else {
+        FAST_LOOP(0)
+    }
+#endif
+#undef FAST_LOOP
+}
+
+
+/* The fast spans and small-triangle rasterizers: [ztest ? zfunc : 0][flat][spec]. */
+#if HAVE_AVX512
+#define SMALL_TRI(zt, zf, fl, sp)                                                                 \
+    static void small_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t,          \
+                                               const int64_t X[3], const int64_t Y[3], int r0, int r1) \
+    {                                                                                            \
+        small_tri_impl(ctx, t, X, Y, r0, r1, zt, zf, fl, sp);                                    \
+    }
+#define SMALL_PTR(name) name
+#else
+#define SMALL_TRI(zt, zf, fl, sp)
+#define SMALL_PTR(name) NULL
+#endif
+#define FAST_SPAN(zt, zf, fl, sp)                                                            \
+    static void span_fast_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t, \
+                                                   int y, int xl, int xr)                   \
+    {                                                                                       \
+        span_fast(ctx, t, y, xl, xr, zt, zf, fl, sp);                                       \
+    }                                                                                       \
+    SMALL_TRI(zt, zf, fl, sp)
+#define FAST_SPANS(zt, zf) FAST_SPAN(zt, zf, 0, 0) FAST_SPAN(zt, zf, 0, 1) \
+                           FAST_SPAN(zt, zf, 1, 0) FAST_SPAN(zt, zf, 1, 1)
+FAST_SPANS(0, 0)
+FAST_SPANS(1, 1) FAST_SPANS(1, 2) FAST_SPANS(1, 3) FAST_SPANS(1, 4)
+FAST_SPANS(1, 5) FAST_SPANS(1, 6) FAST_SPANS(1, 7) FAST_SPANS(1, 8)
+#define FAST_ROW(zt, zf) {{span_fast_##zt##_##zf##_0_0, span_fast_##zt##_##zf##_0_1}, \
+                          {span_fast_##zt##_##zf##_1_0, span_fast_##zt##_##zf##_1_1}}
+static const span_fn fast_spans[9][2][2] = {
+    FAST_ROW(0, 0), FAST_ROW(1, 1), FAST_ROW(1, 2), FAST_ROW(1, 3), FAST_ROW(1, 4),
+    FAST_ROW(1, 5), FAST_ROW(1, 6), FAST_ROW(1, 7), FAST_ROW(1, 8),
+};
+#define SMALL_ROW(zt, zf) {{SMALL_PTR(small_##zt##_##zf##_0_0), SMALL_PTR(small_##zt##_##zf##_0_1)}, \
+                           {SMALL_PTR(small_##zt##_##zf##_1_0), SMALL_PTR(small_##zt##_##zf##_1_1)}}
+static const small_fn small_tris[9][2][2] = {
+    SMALL_ROW(0, 0), SMALL_ROW(1, 1), SMALL_ROW(1, 2), SMALL_ROW(1, 3), SMALL_ROW(1, 4),
+    SMALL_ROW(1, 5), SMALL_ROW(1, 6), SMALL_ROW(1, 7), SMALL_ROW(1, 8),
+};
 
 span_fn choose_span(struct context *ctx)
 {
     const struct frag_state *fs = &ctx->d.fs;
+    ctx->small = NULL;
     if (ctx->state.options & D3D9EMU_OPT_FORCE_GENERIC || ctx->d.phong) return span_generic;
     if (fs->alphatest || fs->blend || fs->writemask != 0xf) return span_generic;
-    if (!fs->ztest) return (!fs->flat && !fs->specular) ? span_nodepth_gouraud : span_generic;
-    if (!fs->zwrite || fs->dclass != DEPTH_24) return span_generic;
-    if (fs->zfunc == D3DCMP_LESSEQUAL) {
-        if (fs->flat) return fs->specular ? span_generic : span_le_flat;
-        return fs->specular ? span_le_gouraud_spec : span_le_gouraud;
+    if (ctx->state.target.color_format != D3DFMT_A8R8G8B8 && ctx->state.target.color_format != D3DFMT_X8R8G8B8)
+        return span_generic;
+    int z = 0;
+    if (fs->ztest) {
+        if (!fs->zwrite || fs->dclass != DEPTH_24 || fs->zfunc < D3DCMP_NEVER || fs->zfunc > D3DCMP_ALWAYS)
+            return span_generic;
+        z = fs->zfunc;
     }
-    if (fs->zfunc == D3DCMP_LESS && !fs->flat)
-        return fs->specular ? span_less_gouraud_spec : span_less_gouraud;
-    return span_generic;
+    ctx->small = small_tris[z][fs->flat != 0][fs->specular != 0];
+    return fast_spans[z][fs->flat != 0][fs->specular != 0];
 }
 
 /* One fragment with its final varyings (lines and points): the same stages and arithmetic. */
@@ -330,6 +604,7 @@ void fragment_single(struct context *ctx, int x, int y, double z, float rhw, con
     const struct d3d9emu_target *tg = &ctx->state.target;
     (void)rhw;
     if (x < ctx->d.rx0 || x >= ctx->d.rx1 || y < ctx->d.ry0 || y >= ctx->d.ry1) return;
+    if (!owns_row(ctx, y)) return;
     ctx->stats.fragments++;
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     uint32_t zq = 0;

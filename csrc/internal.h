@@ -134,27 +134,49 @@ struct edge {
 };
 enum { EDGE_UPPER, EDGE_LOWER, EDGE_FLAT };
 
-/* A triangle ready for traversal. Interpolation origin is vertex 0, in pixel units. */
+/* A triangle ready for traversal. Interpolation is anchored at the first column col0 of its
+ * bounding box: setup.c walks the row values (at (col0, y)) down the rows, so a pixel's value
+ * depends only on its position, never on where a span (or a thread's share of rows) starts. */
+#define Z_FRAC 24     /* fraction bits of the fixed-point depth walk */
 struct tri {
     struct edge e[3];
     int y0, y1;                  /* rows to visit, inclusive */
-    double ox, oy;
-    double z0, dzdx, dzdy;
-    float iw0, diwdx, diwdy;     /* 1/w */
+    int col0;
     int persp;                   /* 0 when 1/w is the same at the three vertices */
-    float a0[MAXV], dadx[MAXV], dady[MAXV];   /* varyings (times 1/w when persp) */
+    /* depth: in [0, 1] units (double), and for unorm formats a 64-bit fixed-point walk
+     * Z(x, y) = Z + dZx (x - col0) when zint (always, but for degenerate slivers) */
+    double rz, dzdx, dzdy;
+    int zint;
+    int64_t Z, dZx, dZy, zmax;
+    double riw, diwdy;
+    float diwdx;
+    double rv[MAXV], dady[MAXV];  /* varyings (times 1/w when persp) at (col0, y) */
+    float dadx[MAXV];
     float flat[8];               /* provoking-vertex colours for D3DSHADE_FLAT */
 };
 
 struct context;
 typedef void (*span_fn)(struct context *ctx, const struct tri *t, int y, int xl, int xr);
+/* Rasterize a whole triangle whose unclipped bounding box is within 16 x 16 pixels; X, Y are
+ * its snapped vertices in clockwise order. */
+typedef void (*small_fn)(struct context *ctx, const struct tri *t, const int64_t X[3],
+                         const int64_t Y[3], int row0, int row1);
 
 struct context {
     struct d3d9emu_state state;
     struct d3d9emu_stats stats;
     struct d3d9emu_error error;
     struct derived d;
+    /* raster ownership: this thread draws the rows owns_row() says (16-row bands) */
+    int tid, nthreads;
+    struct pool *pool;            /* the worker thread, started on the first threaded draw */
+    struct context *worker;       /* the worker's copy of this context during a draw */
+    /* what d was derived from (derive_state recomputes only what changed) */
+    struct d3d9emu_state last;
+    const struct d3d9emu_vdecl *last_decl;
+    int cached, lighting_fresh;
     span_fn span;
+    small_fn small;               /* NULL when no small-triangle path applies */
     /* scratch, grown on demand */
     struct pvert *pv;
     float *vary;
@@ -164,23 +186,50 @@ struct context {
     size_t cap_in;
 };
 
+#define BAND_SHIFT 4
+
+static inline int owns_row(const struct context *ctx, int y)
+{
+    return ctx->nthreads == 1 || ((y >> BAND_SHIFT) & 1) == ctx->tid;
+}
+
+/* Whether this thread owns any row of [r0, r1]. */
+static inline int owns_rows(const struct context *ctx, int r0, int r1)
+{
+    if (ctx->nthreads == 1) return 1;
+    if (((r0 >> BAND_SHIFT) & 1) == ctx->tid) return 1;
+    int next = ((r0 >> BAND_SHIFT) + 1) << BAND_SHIFT;    /* first row of the next band */
+    return next <= r1;
+}
+
+/* threads.c */
+struct pool;
+struct pool *pool_new(void);
+void pool_free(struct pool *pool);
+void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg);
+void pool_wait(struct pool *pool);
+void pool_barrier(struct pool *pool);
+int cpu_count(void);
+
 /* context.c */
 int ctx_reserve_vertices(struct context *ctx, size_t n);
 
 /* fetch.c */
-void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n);
+void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0,
+                  uint32_t k1);
 
 /* vertex.c */
 void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl);
-void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n);
+void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t k0, uint32_t k1);
 
 /* light.c */
 void lighting_prepare(struct context *ctx, const struct d3d9emu_vdecl *decl);
 void light_point(const struct lighting *L, const float V[3], const float N[3], const float *c0,
                  const float *c1, float out_d[4], float out_s[4]);
-void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n,
-                    float *vary, int nv);
-void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uint32_t n, float *vary, int nv);
+void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                    uint32_t n, float *vary, int nv);
+void phong_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                    uint32_t n, float *vary, int nv);
 void phong_pixel(const struct derived *d, const float *p, float out[4]);
 
 /* clip.c */
@@ -202,6 +251,15 @@ void draw_point(struct context *ctx, const struct pvert *p, const float *var);
 /* helpers */
 static inline int64_t floordiv64(int64_t n, int64_t d)   /* d > 0 */
 {
+    if (n > -(1ll << 52) && n < (1ll << 52)) {
+        /* a correctly rounded double quotient is off by at most one: fix it up exactly
+         * (much cheaper than a 64-bit integer division) */
+        int64_t q = (int64_t)floor((double)n / (double)d);
+        int64_t r = n - q * d;
+        if (r < 0) q--;
+        else if (r >= d) q++;
+        return q;
+    }
     int64_t q = n / d;
     if ((n % d) < 0) q--;
     return q;
@@ -244,6 +302,13 @@ static inline uint32_t clip_code(const struct derived *d, const double c[4])
 
 /* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. Written as comparisons
  * (not fminf/fmaxf, which become library calls without -ffinite-math-only) so it vectorises. */
+/* floor(v / SUBPIX) for a fixed-point coordinate: an arithmetic shift (gcc and clang shift
+ * negative values arithmetically). */
+static inline int64_t floor_px(int64_t v)
+{
+    return v >> D3D9EMU_SUBPIXEL_BITS;
+}
+
 static inline float sat(float x)
 {
     x = x > 0.0f ? x : 0.0f;

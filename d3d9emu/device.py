@@ -110,11 +110,14 @@ class IDirect3DDevice9(Unknown):
         self._stats = lib.d3d9emu_context_stats(self._ctx)
         self._err = lib.d3d9emu_context_error(self._ctx)
         self._desc = ffi.new("struct d3d9emu_draw *")
+        self._material_slot = ffi.addressof(self._state, "material")
+        self._limit_cache = None
         self._matrix_slots = {lib.D3DTS_WORLD: ffi.addressof(self._state, "world"),
                               lib.D3DTS_VIEW: ffi.addressof(self._state, "view"),
                               lib.D3DTS_PROJECTION: ffi.addressof(self._state, "projection")}
         if os.environ.get("D3D9EMU_FORCE_GENERIC"):
             self._state.options |= lib.D3D9EMU_OPT_FORCE_GENERIC
+        self.set_threads(os.environ.get("D3D9EMU_THREADS", 0))
         if devtype == lib.D3DDEVTYPE_REF:
             from .ref import RefBackend
             self._backend = RefBackend(self)
@@ -167,6 +170,7 @@ class IDirect3DDevice9(Unknown):
         self._bind_render_target(rt)
         self._bind_depth(self._auto_depth)
         self._streams = [None] * lib.D3D9EMU_MAX_STREAMS
+        self._limit_cache = None
         for i in range(lib.D3D9EMU_MAX_STREAMS):
             self._desc.streams[i].data = ffi.NULL
         self._indices = None
@@ -271,6 +275,15 @@ class IDirect3DDevice9(Unknown):
         variable D3D9EMU_CAPTURE_DIR does the same for unmodified programs."""
         self._capture_dir = os.fspath(folder) if folder is not None else None
 
+    def set_threads(self, n):
+        """Rasterizer threads: 1, 2, or 0 for two where the machine has two cores (the
+        default; D3D9EMU_THREADS sets it for unmodified programs). Frames are bit-identical
+        either way; only large draws (many vertices, or a large screen area) are shared."""
+        n = int(n)
+        if n not in (0, 1, 2):
+            raise ValueError("threads must be 0 (automatic), 1 or 2, not %r" % n)
+        self._state.threads = n
+
     @property
     def stats(self):
         """Pipeline counters since creation (draws, triangles, fragments, ...) as a dict."""
@@ -334,33 +347,32 @@ class IDirect3DDevice9(Unknown):
             c = _dword(Color)
             if rt.format == lib.D3DFMT_X8R8G8B8:
                 c |= 0xFF000000        # the unused byte reads as opaque, as the draws write it
-            px = rt.pixels()
             for x0, y0, x1, y1 in rects:
-                px[y0:y1, x0:x1] = c
+                lib.d3d9emu_fill(rt._cptr, rt.pitch, 4, x0, y0, x1, y1, c, 0)
         if Flags & (lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL):
             z = min(max(float(Z), 0.0), 1.0)
-            px = ds.pixels()
             f = ds.format
+            keep = 0
+            if f == lib.D3DFMT_D32F_LOCKABLE:
+                value = struct.unpack("<I", struct.pack("<f", z))[0]
+            elif f in (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE):
+                value = int(z * 65535.0 + 0.5)
+            elif f == lib.D3DFMT_D32:
+                value = int(z * 4294967295.0 + 0.5)
+            else:      # D24S8 / D24X8: depth in bits 31..8, stencil 7..0
+                value = 0
+                if Flags & lib.D3DCLEAR_ZBUFFER:
+                    value |= int(z * 16777215.0 + 0.5) << 8
+                else:
+                    keep |= 0xFFFFFF00
+                if Flags & lib.D3DCLEAR_STENCIL:
+                    value |= int(Stencil) & 0xFF
+                else:
+                    keep |= 0xFF
             for x0, y0, x1, y1 in rects:
-                region = px[y0:y1, x0:x1]
-                if f == lib.D3DFMT_D32F_LOCKABLE:
-                    region[...] = np.float32(z)
-                elif f in (lib.D3DFMT_D16, lib.D3DFMT_D16_LOCKABLE):
-                    region[...] = int(z * 65535.0 + 0.5)
-                elif f == lib.D3DFMT_D32:
-                    region[...] = int(z * 4294967295.0 + 0.5)
-                else:      # D24S8 / D24X8: depth in bits 31..8, stencil 7..0
-                    keep = np.uint32(0)
-                    new = np.uint32(0)
-                    if Flags & lib.D3DCLEAR_ZBUFFER:
-                        new |= np.uint32(int(z * 16777215.0 + 0.5) << 8)
-                    else:
-                        keep |= np.uint32(0xFFFFFF00)
-                    if Flags & lib.D3DCLEAR_STENCIL:
-                        new |= np.uint32(int(Stencil) & 0xFF)
-                    else:
-                        keep |= np.uint32(0xFF)
-                    region[...] = (region & keep) | new
+                x1, y1 = min(x1, ds.width), min(y1, ds.height)
+                if x1 > x0 and y1 > y0:
+                    lib.d3d9emu_fill(ds._cptr, ds.pitch, ds.bpp, x0, y0, x1, y1, value, keep)
         return D3D_OK
 
     def Present(self, pSourceRect=None, pDestRect=None, hDestWindowOverride=None, pDirtyRegion=None):
@@ -584,7 +596,7 @@ class IDirect3DDevice9(Unknown):
         self._check_alive()
         if not isinstance(pMaterial, D3DMATERIAL9):
             raise invalid_call("SetMaterial needs a D3DMATERIAL9 (NULL is invalid)")
-        ffi.memmove(ffi.addressof(self._state, "material"), pMaterial, 68)
+        ffi.memmove(self._material_slot, pMaterial, 68)
         return D3D_OK
 
     def GetMaterial(self):
@@ -685,6 +697,7 @@ class IDirect3DDevice9(Unknown):
         return D3D_OK
 
     def _set_decl(self, decl, fvf):
+        self._limit_cache = None
         self._decl = decl
         self._fvf = fvf
         self._desc.decl = decl._c if decl is not None else ffi.NULL
@@ -719,6 +732,7 @@ class IDirect3DDevice9(Unknown):
         if not 0 <= StreamNumber < lib.D3D9EMU_MAX_STREAMS:
             raise invalid_call("stream %r: streams are 0..15" % (StreamNumber,))
         s = self._desc.streams[StreamNumber]
+        self._limit_cache = None
         if pStreamData is None:
             self._streams[StreamNumber] = None
             s.data = ffi.NULL
@@ -775,7 +789,11 @@ class IDirect3DDevice9(Unknown):
         return ab[0] * PrimitiveCount + ab[1]
 
     def _vertex_limit(self):
-        """Vertices every stream the declaration reads can supply, after the draw-time checks."""
+        """Vertices every stream the declaration reads can supply, after the draw-time checks.
+        Cached until a binding changes or a bound resource is released."""
+        limit = self._limit_cache
+        if limit is not None:
+            return limit
         decl = self._decl
         if decl is None:
             raise invalid_call("draw with no vertex declaration or FVF set (SetVertexDeclaration or SetFVF)")
@@ -797,7 +815,12 @@ class IDirect3DDevice9(Unknown):
                 return 0
             if stride:
                 limit = min(limit, (avail - end) // stride + 1)
+        self._limit_cache = limit
         return limit
+
+    def _resource_released(self, res):
+        """A resource reached a count of zero: forget cached facts that depended on it."""
+        self._limit_cache = None
 
     def _submit(self):
         d = self._desc
@@ -877,6 +900,7 @@ class IDirect3DDevice9(Unknown):
         buf = _user_buffer(data)
         user = _UserStream(buf)
         s = self._desc.streams[0]
+        self._limit_cache = None
         self._streams[0] = (user, 0, int(stride))
         s.data = user._cptr
         s.stride = stride
@@ -885,6 +909,7 @@ class IDirect3DDevice9(Unknown):
             return draw()
         finally:
             self._streams[0] = None
+            self._limit_cache = None
             s.data = ffi.NULL
 
     def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData, VertexStreamZeroStride):
