@@ -17,19 +17,15 @@ static void color_from(float out[4], const D3DCOLORVALUE *c)
     out[0] = c->r; out[1] = c->g; out[2] = c->b; out[3] = c->a;
 }
 
-/* Light sums saturate at +-FLT_MAX like the attenuation (all-zero attenuation is FLT_MAX,
- * spec §3.2): with two such lights, or a light colour above 1, a float sum would overflow to
- * inf and a zero material channel would then make 0 * inf = NaN, which sat() turns into black.
- * Every term and every partial sum is kept finite instead, so a zero channel stays 0. */
+/* Light sums are kept finite, at most +-FLT_MAX like the attenuation (all-zero attenuation
+ * is FLT_MAX, spec §3.2): with two such lights, or a light colour above 1, a sum overflows to
+ * inf, and a zero material channel would then make 0 * inf = NaN, which sat() turns into
+ * black. Clamped, a zero channel stays 0 and any other saturates. (inf - inf, possible only
+ * with negative light colours, becomes FLT_MAX: finite either way.) */
 static inline float finite(float x)
 {
     x = x < FLT_MAX ? x : FLT_MAX;
     return x > -FLT_MAX ? x : -FLT_MAX;
-}
-
-static inline void accumulate(float *acc, float term)
-{
-    *acc = finite(*acc + finite(term));
 }
 
 static inline void normalize3(float v[3])
@@ -139,23 +135,27 @@ light_point_impl(const struct lighting *L, const float V[3], const float N[3], c
                 }
             }
         }
-        for (int j = 0; j < 3; j++) accumulate(&acc_a[j], l->ambient[j] * A);
+        for (int j = 0; j < 3; j++) acc_a[j] += l->ambient[j] * A;
         if (!L->has_normal) continue;               /* no normal: N.L = 0 (§3.1) */
         float ndl = sat(N[0] * Lv[0] + N[1] * Lv[1] + N[2] * Lv[2]);
         if (!(ndl > 0.0f)) continue;
-        for (int j = 0; j < 3; j++) accumulate(&acc_d[j], l->diffuse[j] * (ndl * A));
+        for (int j = 0; j < 3; j++) acc_d[j] += l->diffuse[j] * (ndl * A);
         if (!L->specular) continue;
         float H[3] = {Lv[0] + eye[0], Lv[1] + eye[1], Lv[2] + eye[2]};
         normalize3(H);
         float ndh = sat(N[0] * H[0] + N[1] * H[1] + N[2] * H[2]);
         if (!(ndh > 0.0f)) continue;                /* specular needs N.L > 0 and N.H > 0 (§10 row 2) */
         float f = powf(ndh, L->power) * A;
-        for (int j = 0; j < 4; j++) accumulate(&acc_s[j], l->specular[j] * f);
+        for (int j = 0; j < 4; j++) acc_s[j] += l->specular[j] * f;
+    }
+    for (int j = 0; j < 3; j++) {
+        acc_a[j] = finite(acc_a[j]);
+        acc_d[j] = finite(acc_d[j]);
     }
     for (int j = 0; j < 3; j++) out_d[j] = sat(ce[j] + ca[j] * (L->ga[j] + acc_a[j]) + cd[j] * acc_d[j]);
     out_d[3] = sat(cd[3]);
     if (out_s)
-        for (int j = 0; j < 4; j++) out_s[j] = sat(cs[j] * acc_s[j]);
+        for (int j = 0; j < 4; j++) out_s[j] = sat(cs[j] * finite(acc_s[j]));
 }
 
 void light_point(const struct lighting *L, const float V[3], const float N[3], const float *c0,
