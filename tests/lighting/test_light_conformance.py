@@ -287,3 +287,61 @@ def test_every_state_and_format_combination(scene_seed):
     for dim, choices in enumerate(values):
         assert any(outputs[k] != outputs[k[:dim] + (type(k[dim])(c),) + k[dim + 1:]]
                    for k in outputs for c in choices), dim
+
+
+def test_random_scenes_through_declarations():
+    """Vertex declarations instead of FVFs: NORMAL, COLOR0 and COLOR1 in a second stream at an
+    offset, the colours as FLOAT4 - so material-source colours can exceed [0, 1] or be
+    negative (the diffuse alpha too, clamped in the output)."""
+    def element(stream, offset, type_, usage, index=0):
+        return D3DVERTEXELEMENT9(stream, offset, type_, D3DDECLMETHOD_DEFAULT, usage, index)
+    compared = 0
+    for seed in range(2000, 2040):
+        scene = random_scene(seed)
+        rng = np.random.default_rng(seed)
+        pos, nrm, _, _ = scene["vertices"]
+        has = dict(normal=nrm is not None, c1=rng.random() < 0.7, c2=rng.random() < 0.6)
+        c1 = rng.uniform(-0.5, 2.0, (N_VERTICES, 4)) if has["c1"] else None
+        c2 = rng.uniform(-0.5, 2.0, (N_VERTICES, 4)) if has["c2"] else None
+        dev = make_device(16, 16, depth=None)
+        set_matrices(dev, scene["world"], scene["view"])
+        set_lights(dev, scene["lights"], scene["enabled"])
+        dev.SetMaterial(_material(scene["material"]))
+        set_states(dev, scene["states"])
+        elements = [element(0, 0, D3DDECLTYPE_FLOAT3, D3DDECLUSAGE_POSITION)]
+        fields, offset = [("pad", "<f4")], 4                # stream 1 starts with 4 unused bytes
+        if has["normal"]:
+            elements.append(element(1, offset, D3DDECLTYPE_FLOAT3, D3DDECLUSAGE_NORMAL))
+            fields.append(("n", "<f4", 3))
+            offset += 12
+        for key, index, c in (("c1", 0, c1), ("c2", 1, c2)):
+            if c is not None:
+                elements.append(element(1, offset, D3DDECLTYPE_FLOAT4, D3DDECLUSAGE_COLOR, index))
+                fields.append((key, "<f4", 4))
+                offset += 16
+        s1 = np.zeros(N_VERTICES, np.dtype(fields))
+        if has["normal"]:
+            s1["n"] = nrm
+        for key, c in (("c1", c1), ("c2", c2)):
+            if c is not None:
+                s1[key] = c
+        streams = [np.ascontiguousarray(pos, np.float32), s1]
+        for k, data in enumerate(streams):
+            vb = dev.CreateVertexBuffer(data.nbytes, 0, 0, D3DPOOL_MANAGED)
+            vb.Lock(0, 0, 0, np.uint8)[:] = data.view(np.uint8).ravel()
+            vb.Unlock()
+            dev.SetStreamSource(k, vb, 0, data.itemsize if data.ndim == 1 else 12)
+        dev.SetVertexDeclaration(dev.CreateVertexDeclaration(elements + [D3DDECL_END()]))
+        out = dev.process_vertices(0, N_VERTICES)
+        gd, gs = out["diffuse"].astype(np.float64), out["specular"].astype(np.float64)
+        rd, rs, edge = evaluate(pos.astype(np.float32), None if nrm is None else nrm.astype(np.float32),
+                                None if c1 is None else c1.astype(np.float32).astype(np.float64),
+                                None if c2 is None else c2.astype(np.float32).astype(np.float64),
+                                scene["world"], scene["view"], active_lights(scene["lights"], scene["enabled"]),
+                                scene["material"], scene["states"])
+        keep = ~edge
+        assert np.abs(gd - rd)[keep].max(initial=0) <= TOL, seed
+        if scene["states"]["specularenable"]:
+            assert np.abs(gs - rs)[keep].max(initial=0) <= TOL, seed
+        compared += keep.sum()
+    assert compared >= 0.9 * 40 * N_VERTICES

@@ -363,3 +363,61 @@ def test_lit_colours_reach_the_frame(dev):
     img = frame(dev)
     assert (img[..., 0] == 204).all() and (img[..., 1:3] == 0).all()
     assert to_bytes(0.8) == 204
+
+
+def test_pretransformed_vertices_are_never_lit(dev):
+    # XYZRHW | DIFFUSE | SPECULAR with LIGHTING on and a bright light: no lighting (spec §3.1,
+    # §6.5) - the vertex colours come through as they are (0x80402010 -> (64, 32, 16)/255,
+    # alpha 128/255; specular 0x00102030 -> (16, 32, 48, 0)/255).
+    setup(dev, [DIRECTIONAL_Z], MAT, specularenable=True)
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE | D3DFVF_SPECULAR)
+    v = np.zeros(1, [("p", "<f4", 4), ("d", "<u4"), ("s", "<u4")])
+    v["p"] = (3, 4, 0.5, 1)
+    v["d"], v["s"] = 0x80402010, 0x00102030
+    vb = dev.CreateVertexBuffer(v.nbytes, 0, 0, D3DPOOL_MANAGED)
+    vb.Lock(0, 0, 0, np.uint8)[:] = v.view(np.uint8)
+    vb.Unlock()
+    dev.SetStreamSource(0, vb, 0, v.itemsize)
+    out = dev.process_vertices(0, 1)
+    assert close(out["diffuse"][0], (64 / 255, 32 / 255, 16 / 255, 128 / 255)), out
+    assert close(out["specular"][0], (16 / 255, 32 / 255, 48 / 255, 0)), out
+    assert tuple(out["position"][0][:2]) == (3, 4)
+
+
+def test_lighting_off(dev):
+    # LIGHTING FALSE (spec §3.6): the vertex diffuse if present, else white (1,1,1,1); the
+    # vertex specular if present, else black. Material, lights and COLORVERTEX do not matter.
+    setup(dev, [DIRECTIONAL_Z], MAT, specularenable=True)
+    dev.SetRenderState(D3DRS_LIGHTING, FALSE)
+    d, s = lit(dev, [(0, 0, 5)], [(0, 0, -1)])
+    assert close(d[0], (1, 1, 1, 1)) and close(s[0], (0, 0, 0, 0)), (d, s)
+    d, s = lit(dev, [(0, 0, 5)], [(0, 0, -1)], diffuse=[0x40FF8000], specular=[0x11223344])
+    assert close(d[0], (1, 128 / 255, 0, 64 / 255)), d
+    assert close(s[0], (0x22 / 255, 0x33 / 255, 0x44 / 255, 0x11 / 255)), s
+
+
+def test_set_light_on_an_enabled_light_and_unsigned_indices(dev):
+    # Changing an enabled light takes effect at the next draw; light indices are DWORDs, so
+    # 0xFFFFFFFF sorts after 7 (and -1 is the same index). The default-material worked
+    # example: N = (0,-0.6,-0.8), Cd = (1,0,0): a white light along +z gives 0.8 red.
+    dev.SetMaterial(d3dmaterial(material(diffuse=(1, 0, 0, 1))))
+    dev.SetLight(7, d3dlight(dict(type=D3DLIGHT_DIRECTIONAL, diffuse=(0.5, 0.5, 0.5, 1), direction=(0, 0, 1))))
+    dev.LightEnable(7, TRUE)
+    verts = Vertices(dev, [(0, 0, 5)], [(0, -0.6, -0.8)])
+    assert close(verts.lit()[0][0], (0.4, 0, 0, 1))           # 0.5 * 0.8
+    dev.SetLight(7, d3dlight(dict(type=D3DLIGHT_DIRECTIONAL, diffuse=(1, 1, 1, 1), direction=(0, 0, 1))))
+    assert close(verts.lit()[0][0], (0.8, 0, 0, 1))
+    # Seven more lights at 0xFFFFFFF8..0xFFFFFFFE that add nothing (black), and a ninth at
+    # -1 = 0xFFFFFFFF with ambient (0, 0, 1). Material ambient white. The first eight by index
+    # are 7 and 0xFFFFFFF8..0xFFFFFFFE, so the blue ambient is left out: still (0.8, 0, 0).
+    for i in range(0xFFFFFFF8, 0xFFFFFFFF):
+        dev.SetLight(i, d3dlight(dict(type=D3DLIGHT_DIRECTIONAL, direction=(0, 0, 1))))
+        dev.LightEnable(i, TRUE)
+    dev.SetLight(-1, d3dlight(dict(type=D3DLIGHT_DIRECTIONAL, ambient=(0, 0, 1, 1), direction=(0, 0, 1))))
+    dev.LightEnable(-1, TRUE)
+    dev.SetMaterial(d3dmaterial(material(diffuse=(1, 0, 0, 1), ambient=(1, 1, 1, 1))))
+    assert close(verts.lit()[0][0], (0.8, 0, 0, 1))
+    # Without light 7, 0xFFFFFFFF is among the first eight: no diffuse, blue ambient 1.
+    dev.LightEnable(7, FALSE)
+    assert close(verts.lit()[0][0], (0, 0, 1, 1)), verts.lit()
+    assert dev.GetLightEnable(0xFFFFFFFF) != 0 and dev.GetLightEnable(-1) != 0
