@@ -421,3 +421,40 @@ def test_set_light_on_an_enabled_light_and_unsigned_indices(dev):
     dev.LightEnable(7, FALSE)
     assert close(verts.lit()[0][0], (0, 0, 1, 1)), verts.lit()
     assert dev.GetLightEnable(0xFFFFFFFF) != 0 and dev.GetLightEnable(-1) != 0
+
+
+def test_reference_agrees_with_the_hand_worked_values():
+    # lightref (the random conformance's oracle) on some of the cases above: it must give the
+    # hand-worked numbers too, or the random comparison would be against a wrong oracle.
+    from lightref import DEFAULT_LIGHT, evaluate
+
+    def ref(pos, normal, lights, mat, world=np.eye(4), view=np.eye(4), **states):
+        d, s, _ = evaluate(np.atleast_2d(pos), None if normal is None else np.atleast_2d(normal), None, None,
+                           world, view, [dict(DEFAULT_LIGHT, **l) for l in lights], mat, states)
+        return d, s
+    d, s = ref((0, 0, 5), (0, 0, 0), [DIRECTIONAL_Z], MAT, specularenable=True, normalizenormals=True)
+    assert close(d[0], (0.225, 0.325, 0.425, 0.75)) and close(s[0], 0)
+    d, _ = ref([(0, 0, 5), (0, 3, 4)], [(0, 0, -1), (0, -0.6, -0.8)],
+               [dict(type=D3DLIGHT_POINT, diffuse=WHITE, ambient=(0.25, 0.25, 0.25, 1), range=5.0, att1=0.2)],
+               material(diffuse=(0.5, 0.25, 1, 1), ambient=(1, 1, 1, 1)))
+    assert close(d, [(0.75, 0.5, 1.0, 1.0)] * 2)
+    for falloff, expect in ((0.0, 1.0), (1.0, 0.575768), (2.0, 0.331509)):
+        d, _ = ref(*spot_vertices([30]), [spot(40, 80, falloff)], material(diffuse=WHITE))
+        assert close(d[0, 0], expect)
+    d, _ = ref(*spot_vertices([29, 31]), [spot(60, 60, 1.0)], material(diffuse=WHITE))
+    assert close(d[:, 0], [1, 0])
+    light = dict(type=D3DLIGHT_POINT, diffuse=WHITE, specular=WHITE, ambient=WHITE, range=100)
+    d, s = ref((0, 0, 5), (0, 0, -1), [light, light],
+               material(diffuse=(0, 0.5, 0, 1), ambient=(0, 0, 0.5, 1), specular=(0, 1, 0, 1),
+                        emissive=(0.25, 0, 0, 0), power=1.0), specularenable=True, localviewer=False)
+    assert close(d[0], (0.25, 1, 1, 1)) and close(s[0], (0, 1, 0, 1))
+    n = (1 / math.sqrt(2), 1 / math.sqrt(2), 0)
+    d, _ = ref((0, 0, 5), n, [dict(type=D3DLIGHT_DIRECTIONAL, diffuse=WHITE, direction=(-1, 0, 0))],
+               material(diffuse=WHITE), world=scaling(2, 1, 1))
+    assert close(d[0, 0], 0.353553)
+    d, _ = ref((0.5, 0.5, 3), (0, 0, 1), [dict(type=D3DLIGHT_DIRECTIONAL, diffuse=WHITE, direction=(1, 0, 0))],
+               material(diffuse=(0.5, 0.75, 1, 1)), world=scaling(1, 1, 0), view=rotation((0, 1, 0), math.pi / 2))
+    assert close(d[0], (0.5, 0.75, 1, 1))
+    _, s = ref((3, 0, 4), (0, 0, -1), [dict(type=D3DLIGHT_DIRECTIONAL, specular=WHITE, direction=(0, 0, 1))],
+               material(specular=WHITE, power=10.0), specularenable=True, localviewer=True)
+    assert close(s[0], (0.590490,) * 4)

@@ -56,14 +56,15 @@ QUAD_MAT = material(diffuse=(0.7, 0.6, 0.5, 1), ambient=(0.2, 0.2, 0.2, 1), spec
                     emissive=(0.02, 0, 0.04, 0), power=30.0)
 
 
-@pytest.mark.parametrize("localviewer", [True, False])
+@pytest.mark.parametrize("localviewer,specular", [(True, True), (False, True), (True, False)])
 @pytest.mark.parametrize("kind", ["point", "spot"])
-def test_phong_per_pixel_on_a_flat_quad(kind, localviewer):
+def test_phong_per_pixel_on_a_flat_quad(kind, localviewer, specular):
     # With one normal everywhere, every pixel's interpolated position is exact (orthographic,
     # a plane), so each pixel must be the reference equation evaluated at that pixel:
-    # sat(sat(diffuse) + sat(specular)). Gouraud over the two triangles is far from it.
+    # sat(sat(diffuse) + sat(specular)) (no specular with SPECULARENABLE off). Gouraud over
+    # the two triangles is far from it.
     normal = (0.15, -0.1, -1.0)
-    states = dict(specularenable=True, localviewer=localviewer, ambient=0x00101010)
+    states = dict(specularenable=specular, localviewer=localviewer, ambient=0x00101010)
     dev = make_device(SIZE, SIZE, depth=None)
     dev.SetLight(0, d3dlight(PER_PIXEL_LIGHTS[kind]))
     dev.LightEnable(0, TRUE)
@@ -139,6 +140,27 @@ def test_phong_vertex_colours_and_lighting_off(lighting):
         imgs.append(quad(dev, [(0, 0, -1)] * 4, colours))
     assert np.abs(imgs[0] - imgs[1]).max() <= 1
     assert len(np.unique(imgs[1][..., 3])) > 50       # alpha is interpolated per pixel too
+
+
+def test_phong_without_normals_or_lights():
+    # No NORMAL in the format: per pixel as per vertex, only emissive + ambient remain (the
+    # light's ambient 0.25 times Ca 0.8 = 0.2, plus Ce 0.1: 0.3 -> 77), no specular; with the
+    # light disabled only Ce + Ca * Ga = 0.1 + 0.8 * 0.251 = 0.3008 -> 77 as well
+    # (Ga = 0x00404040), in both shade modes.
+    dev = make_device(SIZE, SIZE, depth=None)
+    dev.SetLight(0, d3dlight(dict(type=D3DLIGHT_POINT, diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 1),
+                                  ambient=(0.25, 0.25, 0.25, 1), position=(0, 0, 10), range=100, att0=1.0)))
+    dev.SetMaterial(d3dmaterial(material(diffuse=(1, 1, 1, 1), ambient=(0.8, 0.8, 0.8, 1), specular=(1, 1, 1, 1),
+                                         emissive=(0.1, 0.1, 0.1, 0), power=0.0)))
+    set_states(dev, dict(specularenable=True))
+    for enabled, ambient in ((True, 0), (False, 0x00404040)):
+        dev.LightEnable(0, enabled)
+        dev.SetRenderState(D3DRS_AMBIENT, ambient)
+        for shade in (D3DSHADE_GOURAUD, D3DSHADE_PHONG):
+            dev.SetRenderState(D3DRS_SHADEMODE, shade)
+            img = quad(dev, None)
+            assert (np.abs(img[..., :3] - 77) <= 1).all(), (enabled, shade, img[..., 0].min(), img[..., 0].max())
+            assert (img[..., 3] == 255).all()
 
 
 @pytest.mark.xfail(strict=True, reason="d3d9emu_process_vertices returns the Phong varyings (camera-space "
