@@ -77,7 +77,7 @@ static void raster_line(struct context *ctx, const struct pvert *a, const struct
             }
         }
         int px = (int)(xmajor ? i : j), py = (int)(xmajor ? j : i);
-        fragment_single(ctx, px, py, z, 0.0f, var);
+        fragment_single(ctx, px, py, z, var);
         if (i == last) break;
     }
 }
@@ -106,8 +106,13 @@ void draw_line(struct context *ctx, const struct pvert *a, const struct pvert *b
     float fa[MAXV], fb[MAXV];
     const struct pvert *pa = a, *pb = b;
     const float *qa = va, *qb = vb;
+    /* Cut ends are interpolated; an end kept because its cut rounded to t = 0 or 1 may still be
+     * outside the volume, where the vertex stage did not project it: project it here (at
+     * w = 0 that is inf, and the line is dropped). */
     if (t0 > 0.0) { interpolate_vertex(d, a, b, va, vb, t0, &na, fa); pa = &na; qa = fa; }
+    else if (ca) { na = *a; project_vertex(d, &na); pa = &na; }
     if (t1 < 1.0) { interpolate_vertex(d, a, b, va, vb, t1, &nb, fb); pb = &nb; qb = fb; }
+    else if (cb) { nb = *b; project_vertex(d, &nb); pb = &nb; }
     raster_line(ctx, pa, pb, qa, qb, provoking);
 }
 
@@ -130,5 +135,5 @@ void draw_point(struct context *ctx, const struct pvert *p, const float *var)
     if (i1 > d->rx1 - 1) i1 = d->rx1 - 1;
     if (j1 > d->ry1 - 1) j1 = d->ry1 - 1;
     for (int64_t j = j0; j <= j1; j++)
-        for (int64_t i = i0; i <= i1; i++) fragment_single(ctx, (int)i, (int)j, p->sz, p->rhw, var);
+        for (int64_t i = i0; i <= i1; i++) fragment_single(ctx, (int)i, (int)j, p->sz, var);
 }
