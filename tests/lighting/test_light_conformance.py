@@ -199,14 +199,16 @@ def assert_close(got, ref, verts, what):
     return keep.sum()
 
 
-@pytest.mark.parametrize("block", range(8))
-def test_random_scenes(block):
-    """N_SCENES seeded scenes in 8 blocks; each on a fresh device (all state from defaults)."""
+@pytest.mark.parametrize("devtype,block", [(D3DDEVTYPE_HAL, b) for b in range(8)] + [(D3DDEVTYPE_REF, None)],
+                         ids=["HAL-%d" % b for b in range(8)] + ["REF"])
+def test_random_scenes(devtype, block):
+    """N_SCENES seeded scenes in 8 blocks, each on a fresh device (all state from defaults).
+    The float64 reference device (D3DDEVTYPE_REF, written separately) gets them all at once."""
     compared = total = 0
     lit_nonzero = 0
-    for seed in range(block, N_SCENES, 8):
+    for seed in range(N_SCENES) if block is None else range(block, N_SCENES, 8):
         scene = random_scene(seed)
-        dev = make_device(16, 16, depth=None)
+        dev = make_device(16, 16, depth=None, devtype=devtype)
         got, ref, verts = run_scene(dev, scene)
         compared += assert_close(got, ref, verts, "scene %d" % seed)
         total += N_VERTICES

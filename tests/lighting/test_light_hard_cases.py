@@ -16,9 +16,11 @@ TOL = 1.0 / 255
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
 
-@pytest.fixture
-def dev():
-    return make_device(32, 32, depth=None)
+@pytest.fixture(params=[D3DDEVTYPE_HAL, D3DDEVTYPE_REF], ids=["HAL", "REF"])
+def dev(request):
+    """The C device under test, and the float64 reference device (D3DDEVTYPE_REF) as well:
+    both must meet the hand-worked values."""
+    return make_device(32, 32, depth=None, devtype=request.param)
 
 
 def setup(dev, lights, mat, **states):
