@@ -163,18 +163,24 @@ def test_phong_without_normals_or_lights():
             assert (img[..., 3] == 255).all()
 
 
-@pytest.mark.xfail(strict=True, reason="d3d9emu_process_vertices returns the Phong varyings (camera-space "
-                   "position as 'diffuse') when SHADEMODE is PHONG; reported, not in light.c")
-def test_process_vertices_ignores_phong():
+@pytest.mark.parametrize("devtype", [
+    pytest.param(D3DDEVTYPE_HAL, id="HAL", marks=pytest.mark.xfail(strict=True, reason=(
+        "d3d9emu_process_vertices (draw.c) forces 8 varyings but process_vertices (vertex.c) "
+        "still writes the Phong varyings under D3DSHADE_PHONG: 'diffuse' is the camera-space "
+        "position; reported, outside light.c"))),
+    pytest.param(D3DDEVTYPE_REF, id="REF"),
+])
+def test_process_vertices_ignores_phong(devtype):
     # ProcessVertices is a per-vertex operation: under D3DSHADE_PHONG it must return the same
     # lit colours as under Gouraud (the spec §3.8 worked example: 0.8 red).
-    dev = make_device(SIZE, SIZE, depth=None)
+    dev = make_device(SIZE, SIZE, depth=None, devtype=devtype)
     dev.SetLight(0, d3dlight(dict(type=D3DLIGHT_DIRECTIONAL, diffuse=(1, 1, 1, 1), direction=(0, 0, 1))))
     dev.LightEnable(0, TRUE)
     dev.SetMaterial(d3dmaterial(material(diffuse=(1, 0, 0, 1))))
     dev.SetRenderState(D3DRS_SHADEMODE, D3DSHADE_PHONG)
-    d, _ = Vertices(dev, [(0, 0, 5)], [(0, -0.6, -0.8)]).lit()
+    d, s = Vertices(dev, [(0, 0, 5)], [(0, -0.6, -0.8)]).lit()
     assert np.abs(d[0] - (0.8, 0, 0, 1)).max() <= 1 / 255, d
+    assert (s[0] == 0).all(), s
 
 
 # ------------------------------------------------------------------------------ spheres
