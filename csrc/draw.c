@@ -245,6 +245,7 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     if (hr != D3D_OK) return hr;
     derive_state(ctx, d.decl);
     ctx->d.nv = 8;                 /* always report the specular colour */
+    ctx->d.phong = 0;              /* the lit colours, even when drawing would light per pixel */
     fetch_inputs(ctx, &d, first, 0, n);
     process_vertices(ctx, d.decl, 0, n);
     for (uint32_t i = 0; i < n; i++) {

@@ -163,16 +163,11 @@ def test_phong_without_normals_or_lights():
             assert (img[..., 3] == 255).all()
 
 
-@pytest.mark.parametrize("devtype", [
-    pytest.param(D3DDEVTYPE_HAL, id="HAL", marks=pytest.mark.xfail(strict=True, reason=(
-        "d3d9emu_process_vertices (draw.c) forces 8 varyings but process_vertices (vertex.c) "
-        "still writes the Phong varyings under D3DSHADE_PHONG: 'diffuse' is the camera-space "
-        "position; reported, outside light.c"))),
-    pytest.param(D3DDEVTYPE_REF, id="REF"),
-])
+@pytest.mark.parametrize("devtype", [pytest.param(D3DDEVTYPE_HAL, id="HAL"), pytest.param(D3DDEVTYPE_REF, id="REF")])
 def test_process_vertices_ignores_phong(devtype):
     # ProcessVertices is a per-vertex operation: under D3DSHADE_PHONG it must return the same
-    # lit colours as under Gouraud (the spec §3.8 worked example: 0.8 red).
+    # lit colours as under Gouraud (the spec §3.8 worked example: 0.8 red). (The C device once
+    # returned the Phong varyings - camera-space position as "diffuse".)
     dev = make_device(SIZE, SIZE, depth=None, devtype=devtype)
     dev.SetLight(0, d3dlight(dict(type=D3DLIGHT_DIRECTIONAL, diffuse=(1, 1, 1, 1), direction=(0, 0, 1))))
     dev.LightEnable(0, TRUE)
