@@ -5,7 +5,10 @@
 struct d3d9emu_context *d3d9emu_context_new(void)
 {
     struct context *ctx = calloc(1, sizeof(*ctx));
-    if (ctx) ctx->nthreads = 1;
+    if (ctx) {
+        ctx->nthreads = 1;
+        ctx->share0 = BAND_PATTERN / 2;
+    }
     return (struct d3d9emu_context *)ctx;
 }
 

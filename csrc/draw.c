@@ -83,19 +83,27 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
 static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
                       int split)
 {
+    const int threaded = ctx->nthreads == 2;
     uint32_t k0 = 0, k1 = n;
-    if (split) {
-        uint32_t mid = n / 2;
+    if (split && threaded) {
+        uint32_t mid = (uint32_t)((uint64_t)n * (uint64_t)ctx->share0 / BAND_PATTERN);
         k0 = ctx->tid == 0 ? 0 : mid;
         k1 = ctx->tid == 0 ? mid : n;
     }
-    if (!split || ctx->nthreads == 2) {
-        fetch_inputs(ctx, draw, first, k0, k1);
-        process_vertices(ctx, draw->decl, k0, k1);
+    double t0 = threaded ? now_seconds() : 0.0;
+    fetch_inputs(ctx, draw, first, k0, k1);
+    process_vertices(ctx, draw->decl, k0, k1);
+    if (threaded && split) {
+        double t1 = now_seconds();
+        ctx->busy += t1 - t0;
+        pool_barrier(ctx->pool);
+        t0 = now_seconds();
     }
-    if (ctx->nthreads == 2 && split) pool_barrier(ctx->pool);
     draw_primitives(ctx, draw, first);
-    if (ctx->nthreads == 2) pool_barrier(ctx->pool);
+    if (threaded) {
+        ctx->busy += now_seconds() - t0;
+        pool_barrier(ctx->pool);
+    }
     if (ctx->tid == 0) ctx->stats.vertices += n;
 }
 
@@ -127,14 +135,50 @@ struct thread_job {
     int split, vertices_done;
 };
 
+static void raster_only(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first)
+{
+    double t0 = now_seconds();
+    draw_primitives(ctx, draw, first);
+    ctx->busy += now_seconds() - t0;
+}
+
 static void worker_draw(void *arg)
 {
     struct thread_job *job = arg;
     if (job->vertices_done) {
-        draw_primitives(job->ctx, job->draw, job->first);
+        raster_only(job->ctx, job->draw, job->first);
         return;
     }
     run_draw(job->ctx, job->draw, job->first, job->n, job->split);
+}
+
+/* Spread share0 of every BAND_PATTERN bands to thread 0, evenly (Bresenham). */
+static void assign_bands(struct context *ctx)
+{
+    int acc = 0;
+    for (int b = 0; b < BAND_PATTERN; b++) {
+        acc += ctx->share0;
+        if (acc >= BAND_PATTERN) {
+            acc -= BAND_PATTERN;
+            ctx->band_owner[b] = 0;
+        } else {
+            ctx->band_owner[b] = 1;
+        }
+    }
+}
+
+/* After a shared draw: move work toward the thread that got through its share faster (the two
+ * cores of a shared machine rarely run at the same speed). */
+static void rebalance(struct context *ctx, double busy0, double busy1)
+{
+    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 20e-6) return;
+    double s0 = ctx->share0, s1 = BAND_PATTERN - s0;
+    double r0 = s0 / busy0, r1 = s1 / busy1;          /* bands per second */
+    double target = BAND_PATTERN * r0 / (r0 + r1);
+    int next = (int)floor((3.0 * s0 + target) / 4.0 + 0.5);
+    if (next < BAND_PATTERN / 8) next = BAND_PATTERN / 8;
+    if (next > BAND_PATTERN - BAND_PATTERN / 8) next = BAND_PATTERN - BAND_PATTERN / 8;
+    ctx->share0 = next;
 }
 
 static int want_threads(const struct context *ctx)
@@ -165,6 +209,8 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     if (!ctx->pool) ctx->pool = pool_new();
     if (!ctx->worker) ctx->worker = malloc(sizeof(*ctx->worker));
     if (!ctx->pool || !ctx->worker) return 0;
+    assign_bands(ctx);
+    ctx->busy = 0.0;
     memcpy(ctx->worker, ctx, sizeof(*ctx));
     ctx->worker->tid = 1;
     ctx->worker->nthreads = 2;
@@ -189,6 +235,7 @@ static void join_worker(struct context *ctx)
     s->fast_spans += w->fast_spans;
     s->generic_spans += w->generic_spans;
     s->vertices += w->vertices;
+    rebalance(ctx, ctx->busy, ctx->worker->busy);
     ctx->nthreads = 1;
     ctx->tid = 0;
 }
@@ -219,7 +266,7 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
         if (screen_area(ctx, n) >= THREAD_MIN_AREA) {
             job.vertices_done = 1;
             if (start_worker(ctx, &job)) {
-                draw_primitives(ctx, draw, first);
+                raster_only(ctx, draw, first);
                 join_worker(ctx);
                 return D3D_OK;
             }

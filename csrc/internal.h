@@ -167,8 +167,13 @@ struct context {
     struct d3d9emu_stats stats;
     struct d3d9emu_error error;
     struct derived d;
-    /* raster ownership: this thread draws the rows owns_row() says (16-row bands) */
+    /* raster ownership: this thread draws the rows owns_row() says: 16-row band b belongs
+     * to thread band_owner[b % BAND_PATTERN]. Any fixed assignment gives the same pixels (each
+     * has one writer, in primitive order); it changes between draws to balance the threads. */
     int tid, nthreads;
+    uint8_t band_owner[64];
+    int share0;                   /* bands of 64 (and share of vertices) thread 0 takes */
+    double busy;                  /* seconds this thread worked in the current draw */
     struct pool *pool;            /* the worker thread, started on the first threaded draw */
     struct context *worker;       /* the worker's copy of this context during a draw */
     /* what d was derived from (derive_state recomputes only what changed) */
@@ -187,19 +192,20 @@ struct context {
 };
 
 #define BAND_SHIFT 4
+#define BAND_PATTERN 64
 
 static inline int owns_row(const struct context *ctx, int y)
 {
-    return ctx->nthreads == 1 || ((y >> BAND_SHIFT) & 1) == ctx->tid;
+    return ctx->nthreads == 1 || ctx->band_owner[(y >> BAND_SHIFT) & (BAND_PATTERN - 1)] == ctx->tid;
 }
 
 /* Whether this thread owns any row of [r0, r1]. */
 static inline int owns_rows(const struct context *ctx, int r0, int r1)
 {
     if (ctx->nthreads == 1) return 1;
-    if (((r0 >> BAND_SHIFT) & 1) == ctx->tid) return 1;
-    int next = ((r0 >> BAND_SHIFT) + 1) << BAND_SHIFT;    /* first row of the next band */
-    return next <= r1;
+    for (int b = r0 >> BAND_SHIFT; b <= (r1 >> BAND_SHIFT); b++)
+        if (ctx->band_owner[b & (BAND_PATTERN - 1)] == ctx->tid) return 1;
+    return 0;
 }
 
 /* threads.c */
@@ -210,6 +216,7 @@ void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg);
 void pool_wait(struct pool *pool);
 void pool_barrier(struct pool *pool);
 int cpu_count(void);
+double now_seconds(void);
 
 /* context.c */
 int ctx_reserve_vertices(struct context *ctx, size_t n);

@@ -62,6 +62,13 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
                       const float *provoking, int64_t expect_sign)
 {
     const struct derived *d = &ctx->d;
+    if (ctx->nthreads > 1) {
+        /* the other thread's triangle? a conservative row range, before any setup work */
+        double y0 = fmin(v[0]->sy, fmin(v[1]->sy, v[2]->sy));
+        double y1 = fmax(v[0]->sy, fmax(v[1]->sy, v[2]->sy));
+        if (!(y1 >= -2.0 * D3D9EMU_GUARD_BAND && y0 <= 2.0 * D3D9EMU_GUARD_BAND)) return;
+        if (!owns_rows(ctx, (int)floor(y0), (int)ceil(y1))) return;
+    }
     int64_t X[3], Y[3];
     for (int i = 0; i < 3; i++) {
         if (!screen_ok(v[i]->sx, v[i]->sy)) return;
@@ -90,7 +97,7 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     int64_t col0 = max64(floor_px(xmin + SUBPIX - 1), d->rx0);
     int64_t col1 = min64(floor_px(xmax), d->rx1 - 1);
     if (row0 > row1 || col0 > col1) return;
-    if (ctx->tid == 0) ctx->stats.triangles_rasterized++;
+    if (owns_row(ctx, (int)row0)) ctx->stats.triangles_rasterized++;   /* counted once */
     if (!owns_rows(ctx, (int)row0, (int)row1)) return;   /* all in the other thread's bands */
 
     struct tri t;

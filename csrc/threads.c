@@ -6,10 +6,12 @@
  * and frames are bit-identical to the single-threaded ones. Within a draw the threads meet at
  * a spinning barrier; between draws the worker sleeps on a condition variable.
  */
+#define _POSIX_C_SOURCE 200809L   /* clock_gettime, sched_yield under -std=c11 */
 #include <pthread.h>
 #include <sched.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <time.h>
 #include <unistd.h>
 #include "internal.h"
 
@@ -127,6 +129,13 @@ void pool_barrier(struct pool *pool)
     }
     unsigned spins = 0;
     while (atomic_load_explicit(&pool->generation, memory_order_acquire) == gen) backoff(&spins);
+}
+
+double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 int cpu_count(void)
