@@ -365,10 +365,13 @@ def main(argv=None):
                    help="also write bench/REPORT.md and bench/report.png from this run")
     args = p.parse_args(argv)
     lines = []
-    for t in [int(x) for x in args.threads.split(",")]:
-        for line in run_scenes(args.scenes, args.repeats, t):
-            print(json.dumps(line), flush=True)
-            lines.append(line)
+    # thread counts back to back per scene, so a burst of load on the shared machine hits
+    # both sides of a ratio alike
+    for name in args.scenes:
+        for t in [int(x) for x in args.threads.split(",")]:
+            for line in run_scenes([name], args.repeats, t):
+                print(json.dumps(line), flush=True)
+                lines.append(line)
     if args.report:
         import speed_error
         from report import write_report
