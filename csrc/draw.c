@@ -74,7 +74,7 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
 #define THREADED_CHUNK_PRIMITIVES 8192
 /* A draw is worth the second thread with this many vertices, or with fewer covering this
  * many pixels of bounding box (e.g. a full-screen quad). */
-#define THREAD_MIN_VERTICES 1024
+#define THREAD_MIN_VERTICES 4096
 #define THREAD_MIN_AREA 65536.0
 
 /* One run of vertices [first, first + n) and its primitives. With two threads each transforms
@@ -171,7 +171,8 @@ static void assign_bands(struct context *ctx)
  * cores of a shared machine rarely run at the same speed). */
 static void rebalance(struct context *ctx, double busy0, double busy1)
 {
-    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 20e-6) return;
+    /* small draws say more about scheduling noise than about the threads' speeds */
+    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 200e-6) return;
     double s0 = ctx->share0, s1 = BAND_PATTERN - s0;
     double r0 = s0 / busy0, r1 = s1 / busy1;          /* bands per second */
     double target = BAND_PATTERN * r0 / (r0 + r1);

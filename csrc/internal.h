@@ -167,7 +167,7 @@ struct context {
     struct d3d9emu_stats stats;
     struct d3d9emu_error error;
     struct derived d;
-    /* raster ownership: this thread draws the rows owns_row() says: 16-row band b belongs
+    /* raster ownership: this thread draws the rows owns_row() says: band b (32 rows) belongs
      * to thread band_owner[b % BAND_PATTERN]. Any fixed assignment gives the same pixels (each
      * has one writer, in primitive order); it changes between draws to balance the threads. */
     int tid, nthreads;
@@ -191,7 +191,7 @@ struct context {
     size_t cap_in;
 };
 
-#define BAND_SHIFT 4
+#define BAND_SHIFT 5
 #define BAND_PATTERN 64
 
 static inline int owns_row(const struct context *ctx, int y)

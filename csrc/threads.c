@@ -2,7 +2,7 @@
  *
  * Both threads run the same sequence of phases for a draw: each transforms half of the
  * vertices, then both walk every primitive in order, each rasterizing only the rows it owns
- * (alternating bands of 16). A pixel is therefore written by one thread, in primitive order,
+ * (bands of 32 rows). A pixel is therefore written by one thread, in primitive order,
  * and frames are bit-identical to the single-threaded ones. Within a draw the threads meet at
  * a spinning barrier; between draws the worker sleeps on a condition variable.
  */
