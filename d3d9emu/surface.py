@@ -55,9 +55,12 @@ class IDirect3DSurface9(Unknown):
         self.width, self.height, self.format = int(width), int(height), int(fmt)
         self._usage, self._pool = int(usage), int(pool)
         self.bpp, dtype = FORMATS[fmt]
-        self.pitch = (self.width * self.bpp + 3) & ~3
+        # rows start on 64-byte lines, so full 16-pixel blocks are whole cache lines
+        self.pitch = (self.width * self.bpp + 63) & ~63
         self.dtype = np.dtype(dtype)
-        self._data = np.zeros((self.height, self.pitch), np.uint8)
+        raw = np.zeros(self.height * self.pitch + 64, np.uint8)
+        start = (-raw.ctypes.data) % 64
+        self._data = raw[start:start + self.height * self.pitch].reshape(self.height, self.pitch)
         self._keep = ffi.from_buffer(self._data)
         self._cptr = ffi.cast("uint8_t *", self._keep)
         self._locked = False
