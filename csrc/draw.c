@@ -74,7 +74,7 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
 #define THREADED_CHUNK_PRIMITIVES 8192
 /* A draw is worth the second thread with this many vertices, or with fewer covering this
  * many pixels of bounding box (e.g. a full-screen quad). */
-#define THREAD_MIN_VERTICES 4096
+#define THREAD_MIN_VERTICES 1024
 #define THREAD_MIN_AREA 65536.0
 
 /* One run of vertices [first, first + n) and its primitives. With two threads each transforms
