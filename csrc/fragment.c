@@ -21,33 +21,23 @@
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
 
-static ALWAYS_INLINE int compare(int func, uint32_t a, uint32_t b)
-{
-    switch (func) {
-    case D3DCMP_NEVER: return 0;
-    case D3DCMP_LESS: return a < b;
-    case D3DCMP_EQUAL: return a == b;
-    case D3DCMP_LESSEQUAL: return a <= b;
-    case D3DCMP_GREATER: return a > b;
-    case D3DCMP_NOTEQUAL: return a != b;
-    case D3DCMP_GREATEREQUAL: return a >= b;
-    default: return 1;
+/* a FUNC b for a D3DCMPFUNC, on depth values (unsigned) and float depths / alpha */
+#define DEFINE_COMPARE(name, T)                                  \
+    static ALWAYS_INLINE int name(int func, T a, T b)            \
+    {                                                            \
+        switch (func) {                                          \
+        case D3DCMP_NEVER: return 0;                             \
+        case D3DCMP_LESS: return a < b;                          \
+        case D3DCMP_EQUAL: return a == b;                        \
+        case D3DCMP_LESSEQUAL: return a <= b;                    \
+        case D3DCMP_GREATER: return a > b;                       \
+        case D3DCMP_NOTEQUAL: return a != b;                     \
+        case D3DCMP_GREATEREQUAL: return a >= b;                 \
+        default: return 1;                                       \
+        }                                                        \
     }
-}
-
-static ALWAYS_INLINE int compare_f(int func, float a, float b)
-{
-    switch (func) {
-    case D3DCMP_NEVER: return 0;
-    case D3DCMP_LESS: return a < b;
-    case D3DCMP_EQUAL: return a == b;
-    case D3DCMP_LESSEQUAL: return a <= b;
-    case D3DCMP_GREATER: return a > b;
-    case D3DCMP_NOTEQUAL: return a != b;
-    case D3DCMP_GREATEREQUAL: return a >= b;
-    default: return 1;
-    }
-}
+DEFINE_COMPARE(compare, uint32_t)
+DEFINE_COMPARE(compare_f, float)
 
 /* Unorm depth d = round(z (2^n - 1)) of the clamped z (spec digest §5.3). */
 static ALWAYS_INLINE uint32_t quantize_depth(double z, double scale)
