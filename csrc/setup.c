@@ -140,14 +140,30 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     t.diwdx = (float)diwdx;
     t.persp = !(p0->rhw == p1->rhw && p1->rhw == p2->rhw);
     const int nv = d->nv;
-    for (int j = 0; j < nv; j++) {
-        double ax;
-        if (t.persp) {
-            PLANE((double)v0[j] * p0->rhw, (double)v1[j] * p1->rhw, (double)v2[j] * p2->rhw, t.rv[j], ax, t.dady[j]);
-        } else {
-            PLANE(v0[j], v1[j], v2[j], t.rv[j], ax, t.dady[j]);
+    /* the varyings' planes, as plain loops over the varyings so they vectorise (each element's
+     * arithmetic is PLANE's, in the same order) */
+    double a0[MAXV], a1[MAXV], a2[MAXV];
+    const double w0 = t.persp ? p0->rhw : 1.0, w1 = t.persp ? p1->rhw : 1.0, w2 = t.persp ? p2->rhw : 1.0;
+    if (t.persp) {
+        for (int j = 0; j < nv; j++) {
+            a0[j] = (double)v0[j] * w0;
+            a1[j] = (double)v1[j] * w1;
+            a2[j] = (double)v2[j] * w2;
         }
-        t.dadx[j] = (float)ax;
+    } else {
+        for (int j = 0; j < nv; j++) {
+            a0[j] = v0[j];
+            a1[j] = v1[j];
+            a2[j] = v2[j];
+        }
+    }
+    for (int j = 0; j < nv; j++) {
+        double d1 = a1[j] - a0[j], d2 = a2[j] - a0[j];
+        double dx = (d1 * ey2 - d2 * ey1) * ia;
+        double dy = (d2 * ex1 - d1 * ex2) * ia;
+        t.rv[j] = a0[j] + dx * rx + dy * ry;
+        t.dady[j] = dy;
+        t.dadx[j] = (float)dx;
     }
 #undef PLANE
     if (d->fs.flat) memcpy(t.flat, provoking, (size_t)(nv < 8 ? nv : 8) * sizeof(float));
