@@ -108,6 +108,8 @@ struct d3d9emu_stats {
     uint64_t fast_spans;
     uint64_t generic_spans;
     uint64_t threaded_draws;   /* draws shared with the worker thread */
+    uint64_t busy_ns_main;     /* time each thread worked on shared draws */
+    uint64_t busy_ns_worker;
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */

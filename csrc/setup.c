@@ -63,11 +63,15 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
 {
     const struct derived *d = &ctx->d;
     if (ctx->nthreads > 1) {
-        /* the other thread's triangle? a conservative row range, before any setup work */
-        double y0 = fmin(v[0]->sy, fmin(v[1]->sy, v[2]->sy));
-        double y1 = fmax(v[0]->sy, fmax(v[1]->sy, v[2]->sy));
-        if (!(y1 >= -2.0 * D3D9EMU_GUARD_BAND && y0 <= 2.0 * D3D9EMU_GUARD_BAND)) return;
-        if (!owns_rows(ctx, (int)floor(y0), (int)ceil(y1))) return;
+        /* The other thread's triangle? A conservative row range, before any setup work
+         * (comparisons, not fmin/fmax: those are library calls without -ffinite-math-only). */
+        const double ya = v[0]->sy, yb = v[1]->sy, yc = v[2]->sy;
+        double y0 = ya < yb ? ya : yb, y1 = ya > yb ? ya : yb;
+        y0 = y0 < yc ? y0 : yc;
+        y1 = y1 > yc ? y1 : yc;
+        const double lim = 2.0 * D3D9EMU_GUARD_BAND;
+        if (!(y0 >= -lim && y1 <= lim)) return;   /* setup would drop it too (screen_ok) */
+        if (!owns_rows(ctx, (int)y0 - 1, (int)y1 + 1)) return;
     }
     int64_t X[3], Y[3];
     for (int i = 0; i < 3; i++) {
