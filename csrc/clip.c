@@ -91,7 +91,7 @@ static void draw_outline(struct context *ctx, const struct pvert *v[3], const fl
     }
 }
 
-static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
+static void triangle_body(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
 {
     const struct derived *d = &ctx->d;
     const int nv = d->nv;
@@ -99,7 +99,6 @@ static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
     const float *var[3] = {ctx->vary + (size_t)i0 * nv, ctx->vary + (size_t)i1 * nv,
                            ctx->vary + (size_t)i2 * nv};
     uint32_t c0 = v[0]->code, c1 = v[1]->code, c2 = v[2]->code;
-    if (ctx->tid == 0) ctx->stats.triangles++;
     if ((c0 | c1 | c2) & CLIP_INVALID) return;
     if (c0 & c1 & c2) return;                    /* all outside one plane */
     const float *provoking = var[0];
@@ -137,6 +136,86 @@ static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
         const float *tv[3] = {poly[0].v, poly[i].v, poly[i + 1].v};
         setup_and_raster(ctx, t, tv, provoking, area > 0 ? 1 : -1);
     }
+}
+
+static void triangle(struct context *ctx, uint32_t i0, uint32_t i1, uint32_t i2)
+{
+    if (ctx->tid == 0) ctx->stats.triangles++;
+    triangle_body(ctx, i0, i1, i2);
+}
+
+/* Local vertex indices of triangle k of a list, strip or fan, in the assembled order. */
+static inline void assemble_triangle(const struct d3d9emu_draw *draw, uint32_t k, uint32_t first,
+                                     uint32_t out[3])
+{
+    switch (draw->primitive_type) {
+    case D3DPT_TRIANGLESTRIP: {
+        uint32_t a = local_vertex(draw, k, first), b = local_vertex(draw, k + 1, first);
+        uint32_t c = local_vertex(draw, k + 2, first);
+        out[0] = a;
+        out[1] = (k & 1) ? c : b;
+        out[2] = (k & 1) ? b : c;
+        break;
+    }
+    case D3DPT_TRIANGLEFAN:
+        out[0] = local_vertex(draw, k + 1, first);
+        out[1] = local_vertex(draw, k + 2, first);
+        out[2] = local_vertex(draw, 0, first);
+        break;
+    default:
+        out[0] = local_vertex(draw, 3 * k, first);
+        out[1] = local_vertex(draw, 3 * k + 1, first);
+        out[2] = local_vertex(draw, 3 * k + 2, first);
+        break;
+    }
+}
+
+/* Whether a solid triangle can cover a pixel: the cheap tests of triangle_body and setup
+ * (invalid or wholly outside one plane; inside the guard band: culled, degenerate, or its box
+ * missing the raster rectangle). Triangles that need clipping are kept for triangle_body. */
+static int triangle_survives(const struct context *ctx, const uint32_t idx[3])
+{
+    const struct derived *d = &ctx->d;
+    const struct pvert *a = &ctx->pv[idx[0]], *b = &ctx->pv[idx[1]], *c = &ctx->pv[idx[2]];
+    uint32_t c0 = a->code, c1 = b->code, c2 = c->code;
+    if ((c0 | c1 | c2) & CLIP_INVALID) return 0;
+    if (c0 & c1 & c2) return 0;
+    if (c0 | c1 | c2) return 1;
+    if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy) || !screen_ok(c->sx, c->sy)) return 0;
+    int64_t X0 = snap(a->sx), Y0 = snap(a->sy), X1 = snap(b->sx), Y1 = snap(b->sy);
+    int64_t X2 = snap(c->sx), Y2 = snap(c->sy);
+    if (culled(d, (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0))) return 0;
+    int64_t ymin = Y0 < Y1 ? (Y0 < Y2 ? Y0 : Y2) : (Y1 < Y2 ? Y1 : Y2);
+    int64_t ymax = Y0 > Y1 ? (Y0 > Y2 ? Y0 : Y2) : (Y1 > Y2 ? Y1 : Y2);
+    int64_t xmin = X0 < X1 ? (X0 < X2 ? X0 : X2) : (X1 < X2 ? X1 : X2);
+    int64_t xmax = X0 > X1 ? (X0 > X2 ? X0 : X2) : (X1 > X2 ? X1 : X2);
+    return floor_px(ymin + SUBPIX - 1) <= d->ry1 - 1 && floor_px(ymax) >= d->ry0 &&
+           floor_px(xmin + SUBPIX - 1) <= d->rx1 - 1 && floor_px(xmax) >= d->rx0;
+}
+
+/* Threaded solid draws, first part: this thread filters triangles [k0, k1) and lists the
+ * survivors (3 local vertex indices each, in primitive order). Returns how many. */
+uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
+                          uint32_t k0, uint32_t k1, uint32_t *out)
+{
+    uint32_t m = 0;
+    for (uint32_t k = k0; k < k1; k++) {
+        uint32_t idx[3];
+        assemble_triangle(draw, k, first, idx);
+        if (!triangle_survives(ctx, idx)) continue;
+        out[3 * m] = idx[0];
+        out[3 * m + 1] = idx[1];
+        out[3 * m + 2] = idx[2];
+        m++;
+    }
+    ctx->stats.triangles += k1 - k0;
+    return m;
+}
+
+/* Second part: every thread draws (its rows of) the listed triangles, in list order. */
+void draw_triangle_list(struct context *ctx, const uint32_t *list, uint32_t count)
+{
+    for (uint32_t m = 0; m < count; m++) triangle_body(ctx, list[3 * m], list[3 * m + 1], list[3 * m + 2]);
 }
 
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first)

@@ -18,6 +18,11 @@ void d3d9emu_context_free(struct d3d9emu_context *c)
     if (!ctx) return;
     pool_free(ctx->pool);
     free(ctx->worker);
+    if (ctx->lists) {
+        free(ctx->lists->list[0]);
+        free(ctx->lists->list[1]);
+        free(ctx->lists);
+    }
     free(ctx->pv);
     free(ctx->vary);
     free(ctx->in_block);

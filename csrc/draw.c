@@ -77,6 +77,29 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
 #define THREAD_MIN_VERTICES 1024
 #define THREAD_MIN_AREA 65536.0
 
+static int solid_triangles(const struct context *ctx, const struct d3d9emu_draw *draw)
+{
+    const uint32_t t = draw->primitive_type;
+    return ctx->d.fill == D3DFILL_SOLID &&
+           (t == D3DPT_TRIANGLELIST || t == D3DPT_TRIANGLESTRIP || t == D3DPT_TRIANGLEFAN);
+}
+
+/* Room in the shared lists for a draw's (or chunk's) triangles; 0 on allocation failure. */
+static int reserve_lists(struct context *ctx, size_t triangles)
+{
+    if (!ctx->lists) ctx->lists = calloc(1, sizeof(*ctx->lists));
+    struct shared_lists *L = ctx->lists;
+    if (!L) return 0;
+    if (triangles <= L->cap) return 1;
+    for (int i = 0; i < 2; i++) {
+        uint32_t *p = realloc(L->list[i], triangles * 3 * sizeof(uint32_t));
+        if (!p) return 0;
+        L->list[i] = p;
+    }
+    L->cap = triangles;
+    return 1;
+}
+
 /* One run of vertices [first, first + n) and its primitives. With two threads each transforms
  * half of the vertices (split), they meet, both assemble everything and rasterize their rows,
  * and meet again before the vertex buffers are reused. */
@@ -99,7 +122,22 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
         pool_barrier(ctx->pool);
         t0 = now_seconds();
     }
-    draw_primitives(ctx, draw, first);
+    if (threaded && solid_triangles(ctx, draw)) {
+        /* each thread filters half of the triangles (culled, off-screen, degenerate ones are
+         * dropped once, not by both), then both draw the survivors in order */
+        struct shared_lists *L = ctx->lists;
+        const uint32_t count = draw->primitive_count;
+        const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share0 / BAND_PATTERN);
+        const uint32_t p0 = ctx->tid == 0 ? 0 : mid, p1 = ctx->tid == 0 ? mid : count;
+        L->count[ctx->tid] = filter_triangles(ctx, draw, first, p0, p1, L->list[ctx->tid]);
+        ctx->busy += now_seconds() - t0;
+        pool_barrier(ctx->pool);
+        t0 = now_seconds();
+        draw_triangle_list(ctx, L->list[0], L->count[0]);
+        draw_triangle_list(ctx, L->list[1], L->count[1]);
+    } else {
+        draw_primitives(ctx, draw, first);
+    }
     if (threaded) {
         ctx->busy += now_seconds() - t0;
         pool_barrier(ctx->pool);
@@ -210,6 +248,9 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     if (!ctx->pool) ctx->pool = pool_new();
     if (!ctx->worker) ctx->worker = malloc(sizeof(*ctx->worker));
     if (!ctx->pool || !ctx->worker) return 0;
+    const uint32_t chunk = job->draw->index_size == 0 && job->draw->primitive_type != D3DPT_TRIANGLEFAN
+                         ? THREADED_CHUNK_PRIMITIVES : job->draw->primitive_count;
+    if (!reserve_lists(ctx, chunk < job->draw->primitive_count ? chunk : job->draw->primitive_count)) return 0;
     assign_bands(ctx);
     ctx->busy = 0.0;
     memcpy(ctx->worker, ctx, sizeof(*ctx));
@@ -236,6 +277,8 @@ static void join_worker(struct context *ctx)
     s->fast_spans += w->fast_spans;
     s->generic_spans += w->generic_spans;
     s->vertices += w->vertices;
+    s->busy_ns_main += (uint64_t)(ctx->busy * 1e9);
+    s->busy_ns_worker += (uint64_t)(ctx->worker->busy * 1e9);
     rebalance(ctx, ctx->busy, ctx->worker->busy);
     ctx->nthreads = 1;
     ctx->tid = 0;

@@ -175,6 +175,7 @@ struct context {
     int share0;                   /* bands of 64 (and share of vertices) thread 0 takes */
     double busy;                  /* seconds this thread worked in the current draw */
     struct pool *pool;            /* the worker thread, started on the first threaded draw */
+    struct shared_lists *lists;   /* survivors of threaded solid draws, one list per thread */
     struct context *worker;       /* the worker's copy of this context during a draw */
     /* what d was derived from (derive_state recomputes only what changed) */
     struct d3d9emu_state last;
@@ -207,6 +208,13 @@ static inline int owns_rows(const struct context *ctx, int r0, int r1)
         if (ctx->band_owner[b & (BAND_PATTERN - 1)] == ctx->tid) return 1;
     return 0;
 }
+
+/* The triangles each thread kept in the first part of a threaded solid draw. */
+struct shared_lists {
+    uint32_t *list[2];
+    uint32_t count[2];
+    size_t cap;                   /* triangles each list has room for */
+};
 
 /* threads.c */
 struct pool;
@@ -241,6 +249,9 @@ void phong_pixel(const struct derived *d, const float *p, float out[4]);
 
 /* clip.c */
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);
+uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
+                          uint32_t k0, uint32_t k1, uint32_t *out);
+void draw_triangle_list(struct context *ctx, const uint32_t *list, uint32_t count);
 
 /* setup.c */
 void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float *var[3],

@@ -91,3 +91,4 @@ def test_two_threads_bit_identical(scene):
     assert one[2]["fragments"] == two[2]["fragments"]
     assert one[2]["triangles"] == two[2]["triangles"]
     assert one[2]["threaded_draws"] == 0 and two[2]["threaded_draws"] > 0
+    assert two[2]["busy_ns_main"] > 0 and two[2]["busy_ns_worker"] > 0
