@@ -7,6 +7,7 @@
  * guard-band planes. Each cut is computed from the inside vertex toward the outside one, so
  * two triangles sharing an edge cut it at the same point and stay watertight.
  */
+#include <string.h>
 #include "internal.h"
 
 struct cvert {
@@ -170,43 +171,81 @@ static inline void assemble_triangle(const struct d3d9emu_draw *draw, uint32_t k
     }
 }
 
+/* Raster cost estimates in units of a Gouraud pixel, from bench/run.py's scenes (fill,
+ * tiny_tris, point_light against point_light_phong): setting up a triangle, and a pixel
+ * lit per pixel (D3DSHADE_PHONG). Rough figures: the threads' measured speeds correct the
+ * split for what they get wrong, but not for a draw whose cost they misplace. */
+#define SETUP_COST 64
+#define PHONG_PIXEL_COST 64
+
 /* Whether a solid triangle can cover a pixel: the cheap tests of triangle_body and setup
  * (invalid or wholly outside one plane; inside the guard band: culled, degenerate, or its box
- * missing the raster rectangle). Triangles that need clipping are kept for triangle_body. */
-static int triangle_survives(const struct context *ctx, const uint32_t idx[3])
+ * missing the raster rectangle). Triangles that need clipping are kept for triangle_body.
+ * For survivors, the rows the triangle may cover and its estimated cost. */
+static int triangle_survives(const struct context *ctx, const uint32_t idx[3], int *r0, int *r1,
+                             uint64_t *cost)
 {
     const struct derived *d = &ctx->d;
     const struct pvert *a = &ctx->pv[idx[0]], *b = &ctx->pv[idx[1]], *c = &ctx->pv[idx[2]];
     uint32_t c0 = a->code, c1 = b->code, c2 = c->code;
     if ((c0 | c1 | c2) & CLIP_INVALID) return 0;
     if (c0 & c1 & c2) return 0;
-    if (c0 | c1 | c2) return 1;
+    if (c0 | c1 | c2) {
+        /* to be clipped: it may land anywhere */
+        *r0 = d->ry0;
+        *r1 = d->ry1 - 1;
+        *cost = 4 * SETUP_COST + (uint64_t)(d->rx1 - d->rx0) * (uint64_t)(d->ry1 - d->ry0) / 8 *
+                                 (d->phong ? PHONG_PIXEL_COST : 1);
+        return 1;
+    }
     if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy) || !screen_ok(c->sx, c->sy)) return 0;
     int64_t X0 = snap(a->sx), Y0 = snap(a->sy), X1 = snap(b->sx), Y1 = snap(b->sy);
     int64_t X2 = snap(c->sx), Y2 = snap(c->sy);
-    if (culled(d, (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0))) return 0;
+    int64_t area = (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0);
+    if (culled(d, area)) return 0;
     int64_t ymin = Y0 < Y1 ? (Y0 < Y2 ? Y0 : Y2) : (Y1 < Y2 ? Y1 : Y2);
     int64_t ymax = Y0 > Y1 ? (Y0 > Y2 ? Y0 : Y2) : (Y1 > Y2 ? Y1 : Y2);
     int64_t xmin = X0 < X1 ? (X0 < X2 ? X0 : X2) : (X1 < X2 ? X1 : X2);
     int64_t xmax = X0 > X1 ? (X0 > X2 ? X0 : X2) : (X1 > X2 ? X1 : X2);
-    return floor_px(ymin + SUBPIX - 1) <= d->ry1 - 1 && floor_px(ymax) >= d->ry0 &&
-           floor_px(xmin + SUBPIX - 1) <= d->rx1 - 1 && floor_px(xmax) >= d->rx0;
+    int64_t y0 = floor_px(ymin + SUBPIX - 1), y1 = floor_px(ymax);
+    int64_t x0 = floor_px(xmin + SUBPIX - 1), x1 = floor_px(xmax);
+    /* no pixel centre in its box, or the box off the raster rectangle (setup's test) */
+    if (y0 > y1 || x0 > x1 || y0 > d->ry1 - 1 || y1 < d->ry0 || x0 > d->rx1 - 1 || x1 < d->rx0)
+        return 0;
+    *r0 = (int)(y0 > d->ry0 ? y0 : d->ry0);
+    *r1 = (int)(y1 < d->ry1 - 1 ? y1 : d->ry1 - 1);
+    /* pixels: half the doubled area in subpixel units (ignoring the parts off the raster) */
+    uint64_t px = (uint64_t)(area < 0 ? -area : area) / (2 * SUBPIX * SUBPIX);
+    *cost = SETUP_COST + (d->phong ? PHONG_PIXEL_COST * px : px);
+    return 1;
 }
 
-/* Threaded solid draws, first part: this thread filters triangles [k0, k1) and lists the
- * survivors (3 local vertex indices each, in primitive order). Returns how many. */
+/* Threaded solid draws, first part: this thread filters triangles [k0, k1), lists the
+ * survivors (3 local vertex indices each, in primitive order) and adds their estimated cost
+ * to cost[], spread over their rows' bins. Returns how many survived. */
 uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
-                          uint32_t k0, uint32_t k1, uint32_t *out)
+                          uint32_t k0, uint32_t k1, uint32_t *out, uint64_t cost[COST_BINS])
 {
+    const int shift = cost_bin_shift(&ctx->d);
+    memset(cost, 0, COST_BINS * sizeof(cost[0]));
     uint32_t m = 0;
     for (uint32_t k = k0; k < k1; k++) {
         uint32_t idx[3];
+        int r0, r1;
+        uint64_t c;
         assemble_triangle(draw, k, first, idx);
-        if (!triangle_survives(ctx, idx)) continue;
+        if (!triangle_survives(ctx, idx, &r0, &r1, &c)) continue;
         out[3 * m] = idx[0];
         out[3 * m + 1] = idx[1];
         out[3 * m + 2] = idx[2];
         m++;
+        const int b0 = (r0 - ctx->d.ry0) >> shift, b1 = (r1 - ctx->d.ry0) >> shift;
+        if (b0 == b1) {
+            cost[b0] += c;
+        } else {
+            const uint64_t per = c / (uint64_t)(b1 - b0 + 1) + 1;
+            for (int b = b0; b <= b1; b++) cost[b] += per;
+        }
     }
     ctx->stats.triangles += k1 - k0;
     return m;

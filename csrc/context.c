@@ -7,7 +7,8 @@ struct d3d9emu_context *d3d9emu_context_new(void)
     struct context *ctx = calloc(1, sizeof(*ctx));
     if (ctx) {
         ctx->nthreads = 1;
-        ctx->share0 = BAND_PATTERN / 2;
+        ctx->share[PHASE_FRONT] = ctx->share[PHASE_RASTER] = SHARE_UNIT / 2;
+        ctx->clear_split = -1;
     }
     return (struct d3d9emu_context *)ctx;
 }
@@ -77,11 +78,8 @@ int ctx_reserve_vertices(struct context *ctx, size_t n)
     return 1;
 }
 
-/* Fill the rectangle [x0, x1) x [y0, y1) of a surface with a 16- or 32-bit value, leaving the
- * bits in keep (32-bit surfaces) as they were: Clear's inner loop. Python has checked the
- * rectangle against the surface. */
-void d3d9emu_fill(uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0, int32_t y0, int32_t x1,
-                  int32_t y1, uint32_t value, uint32_t keep)
+static void fill_rows(uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0, int32_t y0, int32_t x1,
+                      int32_t y1, uint32_t value, uint32_t keep)
 {
     for (int32_t y = y0; y < y1; y++) {
         uint8_t *row = base + (size_t)y * (size_t)pitch;
@@ -96,4 +94,43 @@ void d3d9emu_fill(uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0, int32_
             for (int32_t x = 0; x < x1 - x0; x++) p[x] = (p[x] & keep) | value;
         }
     }
+}
+
+struct fill_job {
+    uint8_t *base;
+    int32_t pitch;
+    uint32_t bpp;
+    int32_t x0, y0, x1, y1;
+    uint32_t value, keep;
+};
+
+static void worker_fill(void *arg)
+{
+    const struct fill_job *j = arg;
+    fill_rows(j->base, j->pitch, j->bpp, j->x0, j->y0, j->x1, j->y1, j->value, j->keep);
+}
+
+/* Fill the rectangle [x0, x1) x [y0, y1) of a surface with a 16- or 32-bit value, leaving the
+ * bits in keep (32-bit surfaces) as they were: Clear's inner loop. Python has checked the
+ * rectangle against the surface. Once draws are shared between threads, a large fill is too,
+ * at the split row of the last frame's largest shared draw: each thread then finds the rows
+ * it will draw in its own cache (taking them from the other core's cost a fifth of a
+ * point_light frame, see bench/README.md). */
+void d3d9emu_fill(struct d3d9emu_context *c, uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0,
+                  int32_t y0, int32_t x1, int32_t y1, uint32_t value, uint32_t keep)
+{
+    struct context *ctx = (struct context *)c;
+    ctx->clear_seen = 1;
+    int32_t s = ctx->clear_split;
+    if (ctx->pool && ctx->state.threads != 1 && s >= 0 &&
+        (double)(x1 - x0) * (double)(y1 - y0) >= THREAD_MIN_AREA) {
+        s = s < y0 ? y0 : s > y1 ? y1 : s;
+        struct fill_job job = {base, pitch, bpp, x0, s, x1, y1, value, keep};
+        pool_post(ctx->pool, worker_fill, &job);
+        fill_rows(base, pitch, bpp, x0, y0, x1, s, value, keep);
+        pool_wait(ctx->pool);
+        ctx->stats.threaded_fills++;
+        return;
+    }
+    fill_rows(base, pitch, bpp, x0, y0, x1, y1, value, keep);
 }

@@ -110,6 +110,7 @@ struct d3d9emu_stats {
     uint64_t threaded_draws;   /* draws shared with the worker thread */
     uint64_t busy_ns_main;     /* time each thread worked on shared draws */
     uint64_t busy_ns_worker;
+    uint64_t threaded_fills;   /* Clear fills shared with the worker thread */
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */
@@ -129,8 +130,8 @@ struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *ctx);
 void d3d9emu_state_reset(struct d3d9emu_state *s, uint32_t zenable, uint32_t width, uint32_t height);
 int d3d9emu_render_state_known(uint32_t rs);
 uint32_t d3d9emu_decltype_size(uint32_t type);
-void d3d9emu_fill(uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0, int32_t y0, int32_t x1,
-                  int32_t y1, uint32_t value, uint32_t keep);
+void d3d9emu_fill(struct d3d9emu_context *ctx, uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0,
+                  int32_t y0, int32_t x1, int32_t y1, uint32_t value, uint32_t keep);
 HRESULT d3d9emu_draw(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw);
 HRESULT d3d9emu_process_vertices(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw,
                                  uint32_t count, struct d3d9emu_processed_vertex *out);

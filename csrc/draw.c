@@ -72,10 +72,9 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
  * between the vertex stage and assembly. Threaded draws use larger chunks (fewer barriers). */
 #define CHUNK_PRIMITIVES 1024
 #define THREADED_CHUNK_PRIMITIVES 8192
-/* A draw is worth the second thread with this many vertices, or with fewer covering this
- * many pixels of bounding box (e.g. a full-screen quad). */
+/* A draw is worth the second thread with this many vertices, or with fewer covering
+ * THREAD_MIN_AREA pixels of bounding box. */
 #define THREAD_MIN_VERTICES 1024
-#define THREAD_MIN_AREA 65536.0
 
 static int solid_triangles(const struct context *ctx, const struct d3d9emu_draw *draw)
 {
@@ -100,6 +99,32 @@ static int reserve_lists(struct context *ctx, size_t triangles)
     return 1;
 }
 
+/* The split row that gives thread 0 its raster share of the chunk's estimated cost. Both
+ * threads compute it from the same integers after the barrier, so they agree. */
+static int split_by_cost(const struct context *ctx, const struct shared_lists *L)
+{
+    const struct derived *d = &ctx->d;
+    const int shift = cost_bin_shift(d);
+    const int bins = ((d->ry1 - d->ry0 - 1) >> shift) + 1;
+    uint64_t total = 0;
+    for (int b = 0; b < bins; b++) total += L->cost[0][b] + L->cost[1][b];
+    const uint64_t share = (uint64_t)ctx->share[PHASE_RASTER];
+    const uint64_t target = total / SHARE_UNIT * share + total % SHARE_UNIT * share / SHARE_UNIT;
+    uint64_t acc = 0;
+    int b = 0;
+    while (b < bins) {
+        const uint64_t next = acc + L->cost[0][b] + L->cost[1][b];
+        if (next > target) {
+            if (next - target < target - acc) b++;   /* the nearer boundary */
+            break;
+        }
+        acc = next;
+        b++;
+    }
+    const int y = d->ry0 + (b << shift);
+    return y < d->ry1 ? y : d->ry1;
+}
+
 /* One run of vertices [first, first + n) and its primitives. With two threads each transforms
  * half of the vertices (split), they meet, both assemble everything and rasterize their rows,
  * and meet again before the vertex buffers are reused. */
@@ -109,7 +134,7 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
     const int threaded = ctx->nthreads == 2;
     uint32_t k0 = 0, k1 = n;
     if (split && threaded) {
-        uint32_t mid = (uint32_t)((uint64_t)n * (uint64_t)ctx->share0 / BAND_PATTERN);
+        uint32_t mid = (uint32_t)((uint64_t)n * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
         k0 = ctx->tid == 0 ? 0 : mid;
         k1 = ctx->tid == 0 ? mid : n;
     }
@@ -117,8 +142,7 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
     fetch_inputs(ctx, draw, first, k0, k1);
     process_vertices(ctx, draw->decl, k0, k1);
     if (threaded && split) {
-        double t1 = now_seconds();
-        ctx->busy += t1 - t0;
+        ctx->busy[PHASE_FRONT] += now_seconds() - t0;
         pool_barrier(ctx->pool);
         t0 = now_seconds();
     }
@@ -127,19 +151,32 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
          * dropped once, not by both), then both draw the survivors in order */
         struct shared_lists *L = ctx->lists;
         const uint32_t count = draw->primitive_count;
-        const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share0 / BAND_PATTERN);
+        const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
         const uint32_t p0 = ctx->tid == 0 ? 0 : mid, p1 = ctx->tid == 0 ? mid : count;
-        L->count[ctx->tid] = filter_triangles(ctx, draw, first, p0, p1, L->list[ctx->tid]);
-        ctx->busy += now_seconds() - t0;
+        L->count[ctx->tid] = filter_triangles(ctx, draw, first, p0, p1, L->list[ctx->tid],
+                                              L->cost[ctx->tid]);
+        ctx->busy[PHASE_FRONT] += now_seconds() - t0;
         pool_barrier(ctx->pool);
         t0 = now_seconds();
+        ctx->split_y = split_by_cost(ctx, L);
+        if (ctx->tid == 0) {
+            const uint32_t weight = L->count[0] + L->count[1];
+            if (ctx->clear_seen) {
+                ctx->clear_seen = 0;
+                ctx->clear_weight = 0;
+            }
+            if (weight > ctx->clear_weight) {
+                ctx->clear_weight = weight;
+                ctx->clear_split = ctx->split_y;
+            }
+        }
         draw_triangle_list(ctx, L->list[0], L->count[0]);
         draw_triangle_list(ctx, L->list[1], L->count[1]);
     } else {
         draw_primitives(ctx, draw, first);
     }
     if (threaded) {
-        ctx->busy += now_seconds() - t0;
+        ctx->busy[PHASE_RASTER] += now_seconds() - t0;
         pool_barrier(ctx->pool);
     }
     if (ctx->tid == 0) ctx->stats.vertices += n;
@@ -177,7 +214,7 @@ static void raster_only(struct context *ctx, const struct d3d9emu_draw *draw, ui
 {
     double t0 = now_seconds();
     draw_primitives(ctx, draw, first);
-    ctx->busy += now_seconds() - t0;
+    ctx->busy[PHASE_RASTER] += now_seconds() - t0;
 }
 
 static void worker_draw(void *arg)
@@ -190,34 +227,30 @@ static void worker_draw(void *arg)
     run_draw(job->ctx, job->draw, job->first, job->n, job->split);
 }
 
-/* Spread share0 of every BAND_PATTERN bands to thread 0, evenly (Bresenham). */
-static void assign_bands(struct context *ctx)
+/* The split row that gives thread 0 its raster share of the raster rectangle's rows. */
+static void split_by_rows(struct context *ctx)
 {
-    int acc = 0;
-    for (int b = 0; b < BAND_PATTERN; b++) {
-        acc += ctx->share0;
-        if (acc >= BAND_PATTERN) {
-            acc -= BAND_PATTERN;
-            ctx->band_owner[b] = 0;
-        } else {
-            ctx->band_owner[b] = 1;
-        }
-    }
+    const struct derived *d = &ctx->d;
+    ctx->split_y = d->ry0 + (int)((int64_t)(d->ry1 - d->ry0) * ctx->share[PHASE_RASTER] / SHARE_UNIT);
 }
 
-/* After a shared draw: move work toward the thread that got through its share faster (the two
- * cores of a shared machine rarely run at the same speed). */
-static void rebalance(struct context *ctx, double busy0, double busy1)
+/* After a shared draw: move each phase's work toward the thread that got through its share
+ * faster (the two cores of a shared machine rarely run at the same speed, and the raster
+ * split's cost estimate is rough). */
+static void rebalance(int *share, double busy0, double busy1)
 {
     /* small draws say more about scheduling noise than about the threads' speeds */
-    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 200e-6) return;
-    double s0 = ctx->share0, s1 = BAND_PATTERN - s0;
-    double r0 = s0 / busy0, r1 = s1 / busy1;          /* bands per second */
-    double target = BAND_PATTERN * r0 / (r0 + r1);
-    int next = (int)floor((3.0 * s0 + target) / 4.0 + 0.5);
-    if (next < BAND_PATTERN / 8) next = BAND_PATTERN / 8;
-    if (next > BAND_PATTERN - BAND_PATTERN / 8) next = BAND_PATTERN - BAND_PATTERN / 8;
-    ctx->share0 = next;
+    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 100e-6) return;
+    double s0 = *share, s1 = SHARE_UNIT - s0;
+    double r0 = s0 / busy0, r1 = s1 / busy1;          /* share units per second */
+    double target = SHARE_UNIT * r0 / (r0 + r1);
+    /* long draws measure the speeds best: move further after them */
+    double t = busy0 + busy1, step = t / (t + 2e-3);
+    step = step < 0.1 ? 0.1 : step > 0.5 ? 0.5 : step;
+    int next = (int)floor(s0 + step * (target - s0) + 0.5);
+    if (next < SHARE_UNIT / 8) next = SHARE_UNIT / 8;
+    if (next > SHARE_UNIT - SHARE_UNIT / 8) next = SHARE_UNIT - SHARE_UNIT / 8;
+    *share = next;
 }
 
 static int want_threads(const struct context *ctx)
@@ -251,8 +284,8 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     const uint32_t chunk = job->draw->index_size == 0 && job->draw->primitive_type != D3DPT_TRIANGLEFAN
                          ? THREADED_CHUNK_PRIMITIVES : job->draw->primitive_count;
     if (!reserve_lists(ctx, chunk < job->draw->primitive_count ? chunk : job->draw->primitive_count)) return 0;
-    assign_bands(ctx);
-    ctx->busy = 0.0;
+    split_by_rows(ctx);
+    ctx->busy[PHASE_FRONT] = ctx->busy[PHASE_RASTER] = 0.0;
     memcpy(ctx->worker, ctx, sizeof(*ctx));
     ctx->worker->tid = 1;
     ctx->worker->nthreads = 2;
@@ -277,9 +310,10 @@ static void join_worker(struct context *ctx)
     s->fast_spans += w->fast_spans;
     s->generic_spans += w->generic_spans;
     s->vertices += w->vertices;
-    s->busy_ns_main += (uint64_t)(ctx->busy * 1e9);
-    s->busy_ns_worker += (uint64_t)(ctx->worker->busy * 1e9);
-    rebalance(ctx, ctx->busy, ctx->worker->busy);
+    const struct context *wk = ctx->worker;
+    s->busy_ns_main += (uint64_t)((ctx->busy[PHASE_FRONT] + ctx->busy[PHASE_RASTER]) * 1e9);
+    s->busy_ns_worker += (uint64_t)((wk->busy[PHASE_FRONT] + wk->busy[PHASE_RASTER]) * 1e9);
+    for (int p = 0; p < 2; p++) rebalance(&ctx->share[p], ctx->busy[p], wk->busy[p]);
     ctx->nthreads = 1;
     ctx->tid = 0;
 }

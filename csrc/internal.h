@@ -167,13 +167,18 @@ struct context {
     struct d3d9emu_stats stats;
     struct d3d9emu_error error;
     struct derived d;
-    /* raster ownership: this thread draws the rows owns_row() says: band b (32 rows) belongs
-     * to thread band_owner[b % BAND_PATTERN]. Any fixed assignment gives the same pixels (each
-     * has one writer, in primitive order); it changes between draws to balance the threads. */
+    /* raster ownership: thread 0 draws the rows above split_y, thread 1 the rest. Any fixed
+     * split gives the same pixels (each has one writer, in primitive order); it is chosen
+     * per chunk from the triangles' estimated cost (one boundary: few triangles are set up
+     * by both threads) and the threads' measured speeds. */
     int tid, nthreads;
-    uint8_t band_owner[64];
-    int share0;                   /* bands of 64 (and share of vertices) thread 0 takes */
-    double busy;                  /* seconds this thread worked in the current draw */
+    int split_y;
+    int share[2];                 /* 64ths of each phase's work thread 0 takes */
+    /* the split row of the largest shared chunk since the frame's Clear, which the next
+     * Clear uses (-1: none yet); clear_seen restarts the search at the next draw */
+    int clear_split, clear_seen;
+    uint32_t clear_weight;
+    double busy[2];               /* seconds this thread worked in each phase of the draw */
     struct pool *pool;            /* the worker thread, started on the first threaded draw */
     struct shared_lists *lists;   /* survivors of threaded solid draws, one list per thread */
     struct context *worker;       /* the worker's copy of this context during a draw */
@@ -192,29 +197,40 @@ struct context {
     size_t cap_in;
 };
 
-#define BAND_SHIFT 5
-#define BAND_PATTERN 64
+#define SHARE_UNIT 64
+/* The phases of a shared draw: vertices and triangle filtering; rasterization. */
+enum { PHASE_FRONT, PHASE_RASTER };
+/* Draws (or fills) covering this many pixels are worth the second thread (a full-screen quad). */
+#define THREAD_MIN_AREA 65536.0
 
 static inline int owns_row(const struct context *ctx, int y)
 {
-    return ctx->nthreads == 1 || ctx->band_owner[(y >> BAND_SHIFT) & (BAND_PATTERN - 1)] == ctx->tid;
+    return ctx->nthreads == 1 || (y < ctx->split_y) == (ctx->tid == 0);
 }
 
 /* Whether this thread owns any row of [r0, r1]. */
 static inline int owns_rows(const struct context *ctx, int r0, int r1)
 {
-    if (ctx->nthreads == 1) return 1;
-    for (int b = r0 >> BAND_SHIFT; b <= (r1 >> BAND_SHIFT); b++)
-        if (ctx->band_owner[b & (BAND_PATTERN - 1)] == ctx->tid) return 1;
-    return 0;
+    return ctx->nthreads == 1 || (ctx->tid == 0 ? r0 < ctx->split_y : r1 >= ctx->split_y);
 }
 
 /* The triangles each thread kept in the first part of a threaded solid draw. */
+#define COST_BINS 256
 struct shared_lists {
     uint32_t *list[2];
     uint32_t count[2];
     size_t cap;                   /* triangles each list has room for */
+    /* each thread's estimate of its survivors' raster cost (pixel units) per bin of rows */
+    uint64_t cost[2][COST_BINS];
 };
+
+/* Rows per cost bin, as a shift: the raster rectangle's rows in at most COST_BINS bins. */
+static inline int cost_bin_shift(const struct derived *d)
+{
+    int shift = 0;
+    while (((d->ry1 - d->ry0 - 1) >> shift) >= COST_BINS) shift++;
+    return shift;
+}
 
 /* threads.c */
 struct pool;
@@ -250,7 +266,7 @@ void phong_pixel(const struct derived *d, const float *p, float out[4]);
 /* clip.c */
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);
 uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
-                          uint32_t k0, uint32_t k1, uint32_t *out);
+                          uint32_t k0, uint32_t k1, uint32_t *out, uint64_t cost[COST_BINS]);
 void draw_triangle_list(struct context *ctx, const uint32_t *list, uint32_t count);
 
 /* setup.c */

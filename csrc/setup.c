@@ -102,7 +102,7 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     int64_t col1 = min64(floor_px(xmax), d->rx1 - 1);
     if (row0 > row1 || col0 > col1) return;
     if (owns_row(ctx, (int)row0)) ctx->stats.triangles_rasterized++;   /* counted once */
-    if (!owns_rows(ctx, (int)row0, (int)row1)) return;   /* all in the other thread's bands */
+    if (!owns_rows(ctx, (int)row0, (int)row1)) return;   /* all in the other thread's rows */
 
     struct tri t;
 

@@ -1,8 +1,9 @@
 /* threads.c - one worker thread beside the caller's, for large draws.
  *
- * Both threads run the same sequence of phases for a draw: each transforms half of the
- * vertices, then both walk every primitive in order, each rasterizing only the rows it owns
- * (bands of 32 rows). A pixel is therefore written by one thread, in primitive order,
+ * Both threads run the same sequence of phases for a draw: each transforms its share of the
+ * vertices and filters its share of the triangles, then both walk the survivors in order,
+ * each rasterizing only the rows it owns (thread 0 those above a split row chosen from the
+ * triangles' estimated cost). A pixel is therefore written by one thread, in primitive order,
  * and frames are bit-identical to the single-threaded ones. Within a draw the threads meet at
  * a spinning barrier; between draws the worker sleeps on a condition variable.
  */

@@ -348,7 +348,7 @@ class IDirect3DDevice9(Unknown):
             if rt.format == lib.D3DFMT_X8R8G8B8:
                 c |= 0xFF000000        # the unused byte reads as opaque, as the draws write it
             for x0, y0, x1, y1 in rects:
-                lib.d3d9emu_fill(rt._cptr, rt.pitch, 4, x0, y0, x1, y1, c, 0)
+                lib.d3d9emu_fill(self._ctx, rt._cptr, rt.pitch, 4, x0, y0, x1, y1, c, 0)
         if Flags & (lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL):
             z = min(max(float(Z), 0.0), 1.0)
             f = ds.format
@@ -372,7 +372,7 @@ class IDirect3DDevice9(Unknown):
             for x0, y0, x1, y1 in rects:
                 x1, y1 = min(x1, ds.width), min(y1, ds.height)
                 if x1 > x0 and y1 > y0:
-                    lib.d3d9emu_fill(ds._cptr, ds.pitch, ds.bpp, x0, y0, x1, y1, value, keep)
+                    lib.d3d9emu_fill(self._ctx, ds._cptr, ds.pitch, ds.bpp, x0, y0, x1, y1, value, keep)
         return D3D_OK
 
     def Present(self, pSourceRect=None, pDestRect=None, hDestWindowOverride=None, pDirtyRegion=None):

@@ -92,3 +92,47 @@ def test_two_threads_bit_identical(scene):
     assert one[2]["triangles"] == two[2]["triangles"]
     assert one[2]["threaded_draws"] == 0 and two[2]["threaded_draws"] > 0
     assert two[2]["busy_ns_main"] > 0 and two[2]["busy_ns_worker"] > 0
+
+
+def band_of_triangles(y_lo, y_hi):
+    # all the work in a few rows: the cost split lands at (or next to) an edge of the screen
+    def scene(dev):
+        rng = np.random.default_rng(5)
+        n = 3000
+        v = np.zeros(3 * n, TL_DTYPE)
+        c = rng.uniform([0, y_lo], [320, y_hi], (n, 2))
+        pts = c[:, None, :] + rng.uniform(-4, 4, (n, 3, 2))
+        v["x"], v["y"] = pts[..., 0].ravel(), pts[..., 1].ravel()
+        v["z"] = np.repeat(rng.uniform(0, 1, n), 3)
+        v["rhw"] = 1.0
+        v["color"] = rng.integers(0, 2**32, 3 * n, dtype=np.uint32)
+        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+        dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, TL_DTYPE.itemsize)
+    return scene
+
+
+@pytest.mark.parametrize("rows", [(0, 6), (232, 240), (100, 104)])
+def test_two_threads_work_in_few_rows(rows):
+    scene = band_of_triangles(*rows)
+    one, two = render(1, scene), render(2, scene)
+    assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])
+    assert one[2]["fragments"] == two[2]["fragments"] and two[2]["threaded_draws"] > 0
+
+
+def clears_between_draws(dev):
+    # once draws are shared, large clears are too (split at the last frame's largest draw):
+    # whole-target, rectangle, depth-only and stencil-only (the kept bits) clears
+    many_triangles(dev)
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER | D3DCLEAR_STENCIL, 0xFF336699, 0.75, 0x5A)
+    lit_grid(dev)
+    dev.Clear(1, [D3DRECT(10, 30, 300, 200)], D3DCLEAR_ZBUFFER, 0, 0.25, 0)
+    many_triangles(dev)
+    dev.Clear(1, [D3DRECT(0, 0, 320, 239)], D3DCLEAR_STENCIL, 0, 0.0, 0xC3)
+    dev.Clear(1, [D3DRECT(0, 100, 320, 240)], D3DCLEAR_TARGET, 0xFF00FF00, 0.0, 0)
+
+
+def test_two_threads_share_clears():
+    one, two = render(1, clears_between_draws), render(2, clears_between_draws)
+    assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])
+    assert one[2]["threaded_fills"] == 0 and two[2]["threaded_fills"] >= 3
