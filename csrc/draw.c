@@ -99,15 +99,30 @@ static int reserve_lists(struct context *ctx, size_t triangles)
     return 1;
 }
 
+/* Remember the split of the frame's costliest shared chunk (cost in pixel units), for the
+ * next Clear. */
+static void note_split(struct context *ctx, uint64_t cost)
+{
+    if (ctx->clear_seen) {
+        ctx->clear_seen = 0;
+        ctx->clear_weight = 0;
+    }
+    if (cost > ctx->clear_weight) {
+        ctx->clear_weight = cost;
+        ctx->clear_split = ctx->split_y;
+    }
+}
+
 /* The split row that gives thread 0 its raster share of the chunk's estimated cost. Both
  * threads compute it from the same integers after the barrier, so they agree. */
-static int split_by_cost(const struct context *ctx, const struct shared_lists *L)
+static int split_by_cost(const struct context *ctx, const struct shared_lists *L, uint64_t *cost)
 {
     const struct derived *d = &ctx->d;
     const int shift = cost_bin_shift(d);
     const int bins = ((d->ry1 - d->ry0 - 1) >> shift) + 1;
     uint64_t total = 0;
     for (int b = 0; b < bins; b++) total += L->cost[0][b] + L->cost[1][b];
+    *cost = total;
     const uint64_t share = (uint64_t)ctx->share[PHASE_RASTER];
     const uint64_t target = total / SHARE_UNIT * share + total % SHARE_UNIT * share / SHARE_UNIT;
     uint64_t acc = 0;
@@ -158,18 +173,9 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
         ctx->busy[PHASE_FRONT] += now_seconds() - t0;
         pool_barrier(ctx->pool);
         t0 = now_seconds();
-        ctx->split_y = split_by_cost(ctx, L);
-        if (ctx->tid == 0) {
-            const uint32_t weight = L->count[0] + L->count[1];
-            if (ctx->clear_seen) {
-                ctx->clear_seen = 0;
-                ctx->clear_weight = 0;
-            }
-            if (weight > ctx->clear_weight) {
-                ctx->clear_weight = weight;
-                ctx->clear_split = ctx->split_y;
-            }
-        }
+        uint64_t total;
+        ctx->split_y = split_by_cost(ctx, L, &total);
+        if (ctx->tid == 0) note_split(ctx, total);
         draw_triangle_list(ctx, L->list[0], L->count[0]);
         draw_triangle_list(ctx, L->list[1], L->count[1]);
     } else {
@@ -341,9 +347,11 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
         fetch_inputs(ctx, draw, first, 0, n);
         process_vertices(ctx, draw->decl, 0, n);
         ctx->stats.vertices += n;
-        if (screen_area(ctx, n) >= THREAD_MIN_AREA) {
+        const double area = screen_area(ctx, n);
+        if (area >= THREAD_MIN_AREA) {
             job.vertices_done = 1;
             if (start_worker(ctx, &job)) {
+                note_split(ctx, (uint64_t)area);
                 raster_only(ctx, draw, first);
                 join_worker(ctx);
                 return D3D_OK;

@@ -174,10 +174,10 @@ struct context {
     int tid, nthreads;
     int split_y;
     int share[2];                 /* 64ths of each phase's work thread 0 takes */
-    /* the split row of the largest shared chunk since the frame's Clear, which the next
+    /* the split row of the costliest shared chunk since the frame's Clear, which the next
      * Clear uses (-1: none yet); clear_seen restarts the search at the next draw */
     int clear_split, clear_seen;
-    uint32_t clear_weight;
+    uint64_t clear_weight;
     double busy[2];               /* seconds this thread worked in each phase of the draw */
     struct pool *pool;            /* the worker thread, started on the first threaded draw */
     struct shared_lists *lists;   /* survivors of threaded solid draws, one list per thread */
