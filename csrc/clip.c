@@ -171,11 +171,11 @@ static inline void assemble_triangle(const struct d3d9emu_draw *draw, uint32_t k
     }
 }
 
-/* Raster cost estimates in units of a Gouraud pixel, from bench/run.py's scenes (fill,
- * tiny_tris, point_light against point_light_phong): setting up a triangle, and a pixel
- * lit per pixel (D3DSHADE_PHONG). Rough figures: the threads' measured speeds correct the
- * split for what they get wrong, but not for a draw whose cost they misplace. */
-#define SETUP_COST 64
+/* Raster cost estimates in units of a Gouraud pixel: setting up a triangle, and a pixel lit
+ * per pixel (D3DSHADE_PHONG). Fitted so that the raster shares of bench/run.py's point_light
+ * and point_light_phong settle near one half on two equal cores; the threads' measured
+ * speeds correct the split for what the figures get wrong, draw by draw. */
+#define SETUP_COST 16
 #define PHONG_PIXEL_COST 64
 
 /* Whether a solid triangle can cover a pixel: the cheap tests of triangle_body and setup
