@@ -7,7 +7,8 @@ struct d3d9emu_context *d3d9emu_context_new(void)
     struct context *ctx = calloc(1, sizeof(*ctx));
     if (ctx) {
         ctx->nthreads = 1;
-        ctx->share[PHASE_FRONT] = ctx->share[PHASE_RASTER] = SHARE_UNIT / 2;
+        for (int c = 0; c < 3; c++)
+            ctx->learned[c][PHASE_FRONT] = ctx->learned[c][PHASE_RASTER] = SHARE_UNIT / 2;
         ctx->clear_split = -1;
     }
     return (struct d3d9emu_context *)ctx;

@@ -243,11 +243,11 @@ static void split_by_rows(struct context *ctx)
 /* After a shared draw: move each phase's work toward the thread that got through its share
  * faster (the two cores of a shared machine rarely run at the same speed, and the raster
  * split's cost estimate is rough). */
-static void rebalance(int *share, double busy0, double busy1)
+static void rebalance(int *learned, int used, double busy0, double busy1)
 {
-    /* small draws say more about scheduling noise than about the threads' speeds */
-    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 100e-6) return;
-    double s0 = *share, s1 = SHARE_UNIT - s0;
+    /* very short phases say more about scheduling noise than about the threads' speeds */
+    if (busy0 <= 0.0 || busy1 <= 0.0 || busy0 + busy1 < 20e-6) return;
+    double s0 = used, s1 = SHARE_UNIT - s0;
     double r0 = s0 / busy0, r1 = s1 / busy1;          /* share units per second */
     double target = SHARE_UNIT * r0 / (r0 + r1);
     /* long draws measure the speeds best: move further after them */
@@ -256,7 +256,7 @@ static void rebalance(int *share, double busy0, double busy1)
     int next = (int)floor(s0 + step * (target - s0) + 0.5);
     if (next < SHARE_UNIT / 8) next = SHARE_UNIT / 8;
     if (next > SHARE_UNIT - SHARE_UNIT / 8) next = SHARE_UNIT - SHARE_UNIT / 8;
-    *share = next;
+    *learned = next;
 }
 
 static int want_threads(const struct context *ctx)
@@ -290,6 +290,12 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     const uint32_t chunk = job->draw->index_size == 0 && job->draw->primitive_type != D3DPT_TRIANGLEFAN
                          ? THREADED_CHUNK_PRIMITIVES : job->draw->primitive_count;
     if (!reserve_lists(ctx, chunk < job->draw->primitive_count ? chunk : job->draw->primitive_count)) return 0;
+    /* draws of different sizes split differently well (a small one's worker starts with a
+     * cold cache): each size class learns its own shares */
+    const uint32_t prims = job->draw->primitive_count;
+    ctx->size_class = prims < 4096 ? 0 : prims < 32768 ? 1 : 2;
+    ctx->share[PHASE_FRONT] = ctx->learned[ctx->size_class][PHASE_FRONT];
+    ctx->share[PHASE_RASTER] = ctx->learned[ctx->size_class][PHASE_RASTER];
     split_by_rows(ctx);
     ctx->busy[PHASE_FRONT] = ctx->busy[PHASE_RASTER] = 0.0;
     memcpy(ctx->worker, ctx, sizeof(*ctx));
@@ -319,7 +325,7 @@ static void join_worker(struct context *ctx)
     const struct context *wk = ctx->worker;
     s->busy_ns_main += (uint64_t)((ctx->busy[PHASE_FRONT] + ctx->busy[PHASE_RASTER]) * 1e9);
     s->busy_ns_worker += (uint64_t)((wk->busy[PHASE_FRONT] + wk->busy[PHASE_RASTER]) * 1e9);
-    for (int p = 0; p < 2; p++) rebalance(&ctx->share[p], ctx->busy[p], wk->busy[p]);
+    for (int p = 0; p < 2; p++) rebalance(&ctx->learned[ctx->size_class][p], ctx->share[p], ctx->busy[p], wk->busy[p]);
     ctx->nthreads = 1;
     ctx->tid = 0;
 }

@@ -173,7 +173,9 @@ struct context {
      * by both threads) and the threads' measured speeds. */
     int tid, nthreads;
     int split_y;
-    int share[2];                 /* 64ths of each phase's work thread 0 takes */
+    int share[2];                 /* 64ths of each phase's work thread 0 takes in this draw */
+    int learned[3][2];            /* the shares learned per size class of draw */
+    int size_class;
     /* the split row of the costliest shared chunk since the frame's Clear, which the next
      * Clear uses (-1: none yet); clear_seen restarts the search at the next draw */
     int clear_split, clear_seen;
