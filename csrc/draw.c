@@ -141,8 +141,10 @@ static int split_by_cost(const struct context *ctx, const struct shared_lists *L
 }
 
 /* One run of vertices [first, first + n) and its primitives. With two threads each transforms
- * half of the vertices (split), they meet, both assemble everything and rasterize their rows,
- * and meet again before the vertex buffers are reused. */
+ * its share of the vertices (split) and they meet; for solid triangles each then filters its
+ * share of the triangles and they meet again; both walk the survivors (or, for lines and
+ * points, every primitive) rasterizing their own rows, and meet before the vertex buffers
+ * are reused. */
 static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
                       int split)
 {
@@ -162,8 +164,9 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
         t0 = now_seconds();
     }
     if (threaded && solid_triangles(ctx, draw)) {
-        /* each thread filters half of the triangles (culled, off-screen, degenerate ones are
-         * dropped once, not by both), then both draw the survivors in order */
+        /* each thread filters its share of the triangles (culled, off-screen, degenerate ones
+         * are dropped once, not by both), then both draw the survivors in order, split at the
+         * row that shares their estimated cost */
         struct shared_lists *L = ctx->lists;
         const uint32_t count = draw->primitive_count;
         const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
