@@ -181,7 +181,8 @@ static inline void assemble_triangle(const struct d3d9emu_draw *draw, uint32_t k
 /* Whether a solid triangle can cover a pixel: the cheap tests of triangle_body and setup
  * (invalid or wholly outside one plane; inside the guard band: culled, degenerate, or its box
  * missing the raster rectangle). Triangles that need clipping are kept for triangle_body.
- * For survivors, the rows the triangle may cover and its estimated cost. */
+ * For survivors, the rows the triangle may cover and its estimated cost; 2 for those that
+ * need clipping. */
 static int triangle_survives(const struct context *ctx, const uint32_t idx[3], int *r0, int *r1,
                              uint64_t *cost)
 {
@@ -196,7 +197,7 @@ static int triangle_survives(const struct context *ctx, const uint32_t idx[3], i
         *r1 = d->ry1 - 1;
         *cost = 4 * SETUP_COST + (uint64_t)(d->rx1 - d->rx0) * (uint64_t)(d->ry1 - d->ry0) / 8 *
                                  (d->phong ? PHONG_PIXEL_COST : 1);
-        return 1;
+        return 2;
     }
     if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy) || !screen_ok(c->sx, c->sy)) return 0;
     int64_t X0 = snap(a->sx), Y0 = snap(a->sy), X1 = snap(b->sx), Y1 = snap(b->sy);
@@ -224,7 +225,7 @@ static int triangle_survives(const struct context *ctx, const uint32_t idx[3], i
  * survivors (3 local vertex indices each, in primitive order) and adds their estimated cost
  * to cost[], spread over their rows' bins. Returns how many survived. */
 uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
-                          uint32_t k0, uint32_t k1, uint32_t *out, uint64_t cost[COST_BINS])
+                          uint32_t k0, uint32_t k1, struct survivor *out, uint64_t cost[COST_BINS])
 {
     const int shift = cost_bin_shift(&ctx->d);
     memset(cost, 0, COST_BINS * sizeof(cost[0]));
@@ -234,11 +235,16 @@ uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, 
         int r0, r1;
         uint64_t c;
         assemble_triangle(draw, k, first, idx);
-        if (!triangle_survives(ctx, idx, &r0, &r1, &c)) continue;
-        out[3 * m] = idx[0];
-        out[3 * m + 1] = idx[1];
-        out[3 * m + 2] = idx[2];
-        m++;
+        const int kept = triangle_survives(ctx, idx, &r0, &r1, &c);
+        if (!kept) continue;
+        struct survivor *o = &out[m++];
+        o->v[0] = idx[0];
+        o->v[1] = idx[1];
+        o->v[2] = idx[2];
+        /* one to be clipped may land on any row, and is walked by both threads (thread 0
+         * counts it in stats.triangles_clipped) */
+        o->r0 = kept == 2 ? INT32_MIN : r0;
+        o->r1 = kept == 2 ? INT32_MAX : r1;
         const int b0 = (r0 - ctx->d.ry0) >> shift, b1 = (r1 - ctx->d.ry0) >> shift;
         if (b0 == b1) {
             cost[b0] += c;
@@ -251,10 +257,15 @@ uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, 
     return m;
 }
 
-/* Second part: every thread draws (its rows of) the listed triangles, in list order. */
-void draw_triangle_list(struct context *ctx, const uint32_t *list, uint32_t count)
+/* Second part: every thread draws (its rows of) the listed triangles, in list order. The
+ * rows kept in the list spare a thread reading the vertices of the other thread's triangles
+ * (often from the other core's cache). */
+void draw_triangle_list(struct context *ctx, const struct survivor *list, uint32_t count)
 {
-    for (uint32_t m = 0; m < count; m++) triangle_body(ctx, list[3 * m], list[3 * m + 1], list[3 * m + 2]);
+    for (uint32_t m = 0; m < count; m++) {
+        const struct survivor *t = &list[m];
+        if (owns_rows(ctx, t->r0, t->r1)) triangle_body(ctx, t->v[0], t->v[1], t->v[2]);
+    }
 }
 
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first)

@@ -91,7 +91,7 @@ static int reserve_lists(struct context *ctx, size_t triangles)
     if (!L) return 0;
     if (triangles <= L->cap) return 1;
     for (int i = 0; i < 2; i++) {
-        uint32_t *p = realloc(L->list[i], triangles * 3 * sizeof(uint32_t));
+        struct survivor *p = realloc(L->list[i], triangles * sizeof(*p));
         if (!p) return 0;
         L->list[i] = p;
     }

@@ -218,8 +218,12 @@ static inline int owns_rows(const struct context *ctx, int r0, int r1)
 
 /* The triangles each thread kept in the first part of a threaded solid draw. */
 #define COST_BINS 256
+struct survivor {
+    uint32_t v[3];                /* local vertex indices, in the assembled order */
+    int32_t r0, r1;               /* the rows it may cover (all rows when it needs clipping) */
+};
 struct shared_lists {
-    uint32_t *list[2];
+    struct survivor *list[2];
     uint32_t count[2];
     size_t cap;                   /* triangles each list has room for */
     /* each thread's estimate of its survivors' raster cost (pixel units) per bin of rows */
@@ -268,8 +272,8 @@ void phong_pixel(const struct derived *d, const float *p, float out[4]);
 /* clip.c */
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);
 uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
-                          uint32_t k0, uint32_t k1, uint32_t *out, uint64_t cost[COST_BINS]);
-void draw_triangle_list(struct context *ctx, const uint32_t *list, uint32_t count);
+                          uint32_t k0, uint32_t k1, struct survivor *out, uint64_t cost[COST_BINS]);
+void draw_triangle_list(struct context *ctx, const struct survivor *list, uint32_t count);
 
 /* setup.c */
 void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float *var[3],

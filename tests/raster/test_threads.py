@@ -88,8 +88,8 @@ def test_two_threads_bit_identical(scene):
     assert np.array_equal(one[0], two[0])
     assert np.array_equal(one[1], two[1])
     # the same work was done: every fragment counted once
-    assert one[2]["fragments"] == two[2]["fragments"]
-    assert one[2]["triangles"] == two[2]["triangles"]
+    for counter in ("fragments", "triangles", "triangles_clipped", "triangles_rasterized"):
+        assert one[2][counter] == two[2][counter]
     assert one[2]["threaded_draws"] == 0 and two[2]["threaded_draws"] > 0
     assert two[2]["busy_ns_main"] > 0 and two[2]["busy_ns_worker"] > 0
 
@@ -102,6 +102,8 @@ def band_of_triangles(y_lo, y_hi):
         v = np.zeros(3 * n, TL_DTYPE)
         c = rng.uniform([0, y_lo], [320, y_hi], (n, 2))
         pts = c[:, None, :] + rng.uniform(-4, 4, (n, 3, 2))
+        # every 100th reaches past the guard band, within the same rows: clipped
+        pts[::100, 0, 0], pts[::100, 1, 0] = -60000.0, 60000.0
         v["x"], v["y"] = pts[..., 0].ravel(), pts[..., 1].ravel()
         v["z"] = np.repeat(rng.uniform(0, 1, n), 3)
         v["rhw"] = 1.0
@@ -118,6 +120,9 @@ def test_two_threads_work_in_few_rows(rows):
     one, two = render(1, scene), render(2, scene)
     assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])
     assert one[2]["fragments"] == two[2]["fragments"] and two[2]["threaded_draws"] > 0
+    for counter in ("triangles", "triangles_clipped", "triangles_rasterized"):
+        assert one[2][counter] == two[2][counter]
+    assert one[2]["triangles_clipped"] >= 30
 
 
 def clears_between_draws(dev):
