@@ -12,7 +12,7 @@
  * gives bit-identical frames.
  */
 #include "internal.h"
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__FMA__)
 #include <immintrin.h>
 #define HAVE_AVX512 1
 #else
@@ -49,7 +49,7 @@ static ALWAYS_INLINE uint32_t quantize_depth(double z, double scale)
  * 10), written so it vectorises (clamp by comparisons, NaN -> 0, then truncate). */
 static ALWAYS_INLINE uint32_t to_byte(float c)
 {
-    float x = c * 255.0f + 0.5f;
+    float x = madd(c, 255.0f, 0.5f);
     x = x > 0.0f ? x : 0.0f;
     x = x < 255.5f ? x : 255.5f;
     return (uint32_t)(int32_t)x;
@@ -221,9 +221,9 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
         if (phong) {
             for (int i = 0; i < n; i++) {
                 if (!m[i]) continue;
-                float w = persp ? 1.0f / (r.iw + r.diw * (float)(off + i)) : 1.0f;
+                float w = persp ? 1.0f / madd(r.diw, (float)(off + i), r.iw) : 1.0f;
                 float p[MAXV], o[4];
-                for (int j = 0; j < nc; j++) p[j] = (r.v[j] + r.dv[j] * (float)(off + i)) * w;
+                for (int j = 0; j < nc; j++) p[j] = madd(r.dv[j], (float)(off + i), r.v[j]) * w;
                 phong_pixel(&ctx->d, p, o);
                 c[0][i] = o[0]; c[1][i] = o[1]; c[2][i] = o[2]; c[3][i] = o[3];
             }
@@ -237,19 +237,19 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
                         for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
             } else if (persp) {
                 float w[BATCH];
-                for (int i = 0; i < n; i++) w[i] = 1.0f / (r.iw + r.diw * (float)(off + i));
+                for (int i = 0; i < n; i++) w[i] = 1.0f / madd(r.diw, (float)(off + i), r.iw);
                 for (int j = 0; j < 4; j++)
-                    for (int i = 0; i < n; i++) c[j][i] = (r.v[j] + r.dv[j] * (float)(off + i)) * w[i];
+                    for (int i = 0; i < n; i++) c[j][i] = madd(r.dv[j], (float)(off + i), r.v[j]) * w[i];
                 if (spec)
                     for (int j = 0; j < 3; j++)
                         for (int i = 0; i < n; i++)
-                            sp[j][i] = (r.v[4 + j] + r.dv[4 + j] * (float)(off + i)) * w[i];
+                            sp[j][i] = madd(r.dv[4 + j], (float)(off + i), r.v[4 + j]) * w[i];
             } else {
                 for (int j = 0; j < 4; j++)
-                    for (int i = 0; i < n; i++) c[j][i] = r.v[j] + r.dv[j] * (float)(off + i);
+                    for (int i = 0; i < n; i++) c[j][i] = madd(r.dv[j], (float)(off + i), r.v[j]);
                 if (spec)
                     for (int j = 0; j < 3; j++)
-                        for (int i = 0; i < n; i++) sp[j][i] = r.v[4 + j] + r.dv[4 + j] * (float)(off + i);
+                        for (int i = 0; i < n; i++) sp[j][i] = madd(r.dv[4 + j], (float)(off + i), r.v[4 + j]);
             }
             if (spec)
                 for (int j = 0; j < 3; j++)
@@ -307,7 +307,7 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
 #if HAVE_AVX512
 /* The fused loop of span_fast, 16 pixels per step with AVX-512; the tail is a lane mask, so
  * short spans need no scalar epilogue. Every operation is the scalar loop's, in the same
- * order (no FMA), so the pixels are bit-identical to it and to span_generic. */
+ * order (fused where madd fuses), so the pixels are bit-identical to it and to span_generic. */
 static ALWAYS_INLINE __mmask16 depth_mask(const int zfunc, __m512i a, __m512i b)
 {
     switch (zfunc) {
@@ -322,12 +322,25 @@ static ALWAYS_INLINE __mmask16 depth_mask(const int zfunc, __m512i a, __m512i b)
     }
 }
 
-static ALWAYS_INLINE __m512i to_byte16(__m512 c)
+/* to_byte before its lower clamp: the caller's unsigned-saturating packs clamp below. min_ps
+ * returns its second operand when either is NaN, so a NaN stays NaN here, converts to
+ * INT32_MIN and saturates to 0, as to_byte's NaN does; -inf and negatives go to 0 the same way. */
+static ALWAYS_INLINE __m512i to_byte16_unclamped(__m512 c)
 {
-    __m512 x = _mm512_add_ps(_mm512_mul_ps(c, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f));
-    x = _mm512_max_ps(x, _mm512_setzero_ps());          /* NaN -> 0, like to_byte */
-    x = _mm512_min_ps(x, _mm512_set1_ps(255.5f));
+    __m512 x = _mm512_fmadd_ps(c, _mm512_set1_ps(255.0f), _mm512_set1_ps(0.5f));
+    x = _mm512_min_ps(_mm512_set1_ps(255.5f), x);
     return _mm512_cvttps_epi32(x);
+}
+
+/* Sixteen A8R8G8B8 pixels from the four channels (int32 lanes, <= 255 or negative): two
+ * saturating packs give per 128-bit lane the bytes b0-3 g0-3 r0-3 a0-3 of its four pixels,
+ * one in-lane byte shuffle puts each pixel's b, g, r, a together. */
+static ALWAYS_INLINE __m512i pack_pixels16(__m512i b, __m512i g, __m512i r, __m512i a)
+{
+    const __m512i bytes = _mm512_packus_epi16(_mm512_packus_epi32(b, g), _mm512_packus_epi32(r, a));
+    const __m512i order = _mm512_broadcast_i32x4(_mm_setr_epi8(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14,
+                                                                3, 7, 11, 15));
+    return _mm512_shuffle_epi8(bytes, order);
 }
 
 /* The shading of one block of 16 horizontally adjacent pixels, walk index k0 .. k0 + 15 of
@@ -368,26 +381,26 @@ static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint
     const __m512 one = _mm512_set1_ps(1.0f);
     __m512 w = one;
     if (persp && !flat)
-        w = _mm512_div_ps(one, _mm512_add_ps(_mm512_set1_ps(r->iw), _mm512_mul_ps(_mm512_set1_ps(r->diw), fi)));
+        w = _mm512_div_ps(one, _mm512_fmadd_ps(_mm512_set1_ps(r->diw), fi, _mm512_set1_ps(r->iw)));
     __m512 c[4];
     for (int j = 0; j < 4; j++) {
         const __m512 v = _mm512_set1_ps(flat ? t->flat[j] : r->v[j]), d = _mm512_set1_ps(r->dv[j]);
         if (flat) c[j] = v;
-        else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w);
-        else c[j] = _mm512_add_ps(v, _mm512_mul_ps(d, fi));
+        else if (persp) c[j] = _mm512_mul_ps(_mm512_fmadd_ps(d, fi, v), w);
+        else c[j] = _mm512_fmadd_ps(d, fi, v);
     }
     if (spec) {
         for (int j = 0; j < 3; j++) {
             const __m512 v = _mm512_set1_ps(r->v[4 + j]), d = _mm512_set1_ps(r->dv[4 + j]);
             __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
-                      : persp ? _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w)
-                              : _mm512_add_ps(v, _mm512_mul_ps(d, fi));
+                      : persp ? _mm512_mul_ps(_mm512_fmadd_ps(d, fi, v), w)
+                              : _mm512_fmadd_ps(d, fi, v);
             c[j] = _mm512_add_ps(c[j], sj);
         }
     }
-    __m512i px = _mm512_or_si512(_mm512_slli_epi32(to_byte16(c[3]), 24), _mm512_slli_epi32(to_byte16(c[0]), 16));
-    px = _mm512_or_si512(px, _mm512_slli_epi32(to_byte16(c[1]), 8));
-    px = _mm512_or_si512(_mm512_or_si512(px, to_byte16(c[2])), _mm512_set1_epi32((int)amask));
+    __m512i px = pack_pixels16(to_byte16_unclamped(c[2]), to_byte16_unclamped(c[1]),
+                               to_byte16_unclamped(c[0]), to_byte16_unclamped(c[3]));
+    px = _mm512_or_si512(px, _mm512_set1_epi32((int)amask));
     _mm512_mask_storeu_epi32(cp, pass, px);
     if (ztest)
         _mm512_mask_storeu_epi32(dp, pass, _mm512_or_si512(_mm512_slli_epi32(zq, 8),
@@ -473,18 +486,18 @@ static ALWAYS_INLINE void fast_loop_scalar(const struct row *r, const struct tri
         const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;
         const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;
         const float fi = (float)(r->i0 + i);
-        const float w = persp ? 1.0f / (r->iw + r->diw * fi) : 1.0f;
+        const float w = persp ? 1.0f / madd(r->diw, fi, r->iw) : 1.0f;
         float c[4];
         for (int j = 0; j < 4; j++) {
             if (flat) c[j] = f[j];
-            else if (persp) c[j] = (v[j] + d[j] * fi) * w;
-            else c[j] = v[j] + d[j] * fi;
+            else if (persp) c[j] = madd(d[j], fi, v[j]) * w;
+            else c[j] = madd(d[j], fi, v[j]);
         }
         if (spec) {
             for (int j = 0; j < 3; j++) {
                 if (flat) c[j] += f[4 + j];
-                else if (persp) c[j] += (v[4 + j] + d[4 + j] * fi) * w;
-                else c[j] += v[4 + j] + d[4 + j] * fi;
+                else if (persp) c[j] += madd(d[4 + j], fi, v[4 + j]) * w;
+                else c[j] += madd(d[4 + j], fi, v[4 + j]);
             }
         }
         const uint32_t px = (to_byte(c[3]) << 24) | (to_byte(c[0]) << 16) | (to_byte(c[1]) << 8) |

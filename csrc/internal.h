@@ -340,8 +340,6 @@ static inline uint32_t clip_code(const struct derived *d, const double c[4])
     return code;
 }
 
-/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. Written as comparisons
- * (not fminf/fmaxf, which become library calls without -ffinite-math-only) so it vectorises. */
 /* floor(v / SUBPIX) for a fixed-point coordinate: an arithmetic shift (gcc and clang shift
  * negative values arithmetically). */
 static inline int64_t floor_px(int64_t v)
@@ -349,6 +347,20 @@ static inline int64_t floor_px(int64_t v)
     return v >> D3D9EMU_SUBPIXEL_BITS;
 }
 
+/* a * b + c, rounded once where the machine has FMA. The build keeps gcc from fusing on its
+ * own (-ffp-contract=off), so every loop that uses this - generic, scalar twin, SIMD - rounds
+ * the same way and their pixels stay bit-identical. */
+static inline float madd(float a, float b, float c)
+{
+#if defined(__FMA__)
+    return __builtin_fmaf(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+
+/* NaN-safe saturate: NaN becomes 0, so no NaN reaches the frame. Written as comparisons
+ * (not fminf/fmaxf, which become library calls without -ffinite-math-only) so it vectorises. */
 static inline float sat(float x)
 {
     x = x > 0.0f ? x : 0.0f;
