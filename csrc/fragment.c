@@ -12,12 +12,6 @@
  * gives bit-identical frames.
  */
 #include "internal.h"
-#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__FMA__)
-#include <immintrin.h>
-#define HAVE_AVX512 1
-#else
-#define HAVE_AVX512 0
-#endif
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
 

@@ -13,6 +13,15 @@
 #include <string.h>
 #include "d3d9emu.h"
 
+/* The AVX-512 loops (fragment.c, light.c) and their portable C twins: chosen at build time by
+ * the compiler's target (-march=native), at run time by D3D9EMU_OPT_NO_SIMD. */
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512DQ__) && defined(__FMA__)
+#include <immintrin.h>
+#define HAVE_AVX512 1
+#else
+#define HAVE_AVX512 0
+#endif
+
 #define SUBPIX (1 << D3D9EMU_SUBPIXEL_BITS)   /* fixed-point units per pixel */
 #define HALF_SUBPIX (SUBPIX / 2)
 #define BATCH 64                               /* fragments per batch */

@@ -177,11 +177,184 @@ static inline void camera_space(const struct derived *d, const float *q, const f
     }
 }
 
+#if HAVE_AVX512
+/* light_vertices for 16 vertices at once: lane by lane the operations of camera_space and
+ * light_point_impl in the same order (no FMA, as the scalar code is built without
+ * contraction; sqrt and division correctly rounded in both), so the colours are bit-identical
+ * to the scalar loop. A "continue" of the scalar loop is a lane mask here; powf stays the C
+ * library's, called for the lanes that need it. */
+struct v3 { __m512 x, y, z; };
+
+static inline __m512 add16(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
+static inline __m512 mul16(__m512 a, __m512 b) { return _mm512_mul_ps(a, b); }
+static inline __m512 bc16(float x) { return _mm512_set1_ps(x); }
+static inline __m512 dot16(struct v3 a, struct v3 b)
+{
+    return add16(add16(mul16(a.x, b.x), mul16(a.y, b.y)), mul16(a.z, b.z));
+}
+
+/* sat and finite of the scalar code: max/min return their second operand for a NaN. */
+static inline __m512 sat16(__m512 x) { return _mm512_min_ps(_mm512_max_ps(x, _mm512_setzero_ps()), bc16(1.0f)); }
+static inline __m512 finite16(__m512 x) { return _mm512_max_ps(_mm512_min_ps(x, bc16(FLT_MAX)), bc16(-FLT_MAX)); }
+
+static inline struct v3 normalize16(struct v3 v)
+{
+    const __m512 l = _mm512_sqrt_ps(dot16(v, v));
+    const __mmask16 pos = _mm512_cmp_ps_mask(l, _mm512_setzero_ps(), _CMP_GT_OQ);
+    v.x = _mm512_mask_div_ps(v.x, pos, v.x, l);
+    v.y = _mm512_mask_div_ps(v.y, pos, v.y, l);
+    v.z = _mm512_mask_div_ps(v.z, pos, v.z, l);
+    return v;
+}
+
+/* powf(x, p) in the lanes of m; the other lanes keep x. */
+static inline __m512 pow16(__m512 x, float p, __mmask16 m)
+{
+    float b[16];
+    _mm512_storeu_ps(b, x);
+    for (unsigned k = m; k; k &= k - 1) {
+        const int l = __builtin_ctz(k);
+        b[l] = powf(b[l], p);
+    }
+    return _mm512_loadu_ps(b);
+}
+
+/* Channel j of 16 consecutive float[4] records from base (lanes of live only). */
+static inline __m512 gather16(const float *base, int j, __mmask16 live)
+{
+    const __m512i idx = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48, 52, 56, 60);
+    return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), live, idx, base + j, 4);
+}
+
+/* A material colour channel: the material's, or the vertex colour the source names. */
+static inline __m512 source16(const struct lighting *L, int k, int j, const float *c0, const float *c1,
+                              __mmask16 live)
+{
+    if (L->source[k] == 1) return gather16(c0, j, live);
+    if (L->source[k] == 2) return gather16(c1, j, live);
+    return bc16(L->material[k][j]);
+}
+
+static void light_block16(const struct derived *d, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                          uint32_t i0, __mmask16 live, float *vary, int nv)
+{
+    const struct lighting *L = &d->lighting;
+    const float (*wv)[4] = d->wv;
+    const float (*nm)[3] = d->normal_matrix;
+    const float *q = in->pos[i0];
+    const __m512 qx = gather16(q, 0, live), qy = gather16(q, 1, live), qz = gather16(q, 2, live),
+                 qw = gather16(q, 3, live);
+    struct v3 V, N;
+    __m512 *Vc[3] = {&V.x, &V.y, &V.z}, *Nc[3] = {&N.x, &N.y, &N.z};
+    for (int j = 0; j < 3; j++)
+        *Vc[j] = add16(add16(add16(mul16(qx, bc16(wv[0][j])), mul16(qy, bc16(wv[1][j]))),
+                             mul16(qz, bc16(wv[2][j]))), mul16(qw, bc16(wv[3][j])));
+    if (L->has_normal) {
+        const float *m = in->normal[i0];
+        const __m512 mx = gather16(m, 0, live), my = gather16(m, 1, live), mz = gather16(m, 2, live);
+        for (int j = 0; j < 3; j++)
+            *Nc[j] = add16(add16(mul16(mx, bc16(nm[0][j])), mul16(my, bc16(nm[1][j]))), mul16(mz, bc16(nm[2][j])));
+        if (L->normalize) N = normalize16(N);
+    } else {
+        N.x = N.y = N.z = _mm512_setzero_ps();
+    }
+
+    const __m512 sign = bc16(-0.0f);
+    struct v3 eye = {_mm512_setzero_ps(), _mm512_setzero_ps(), bc16(-1.0f)};
+    if (L->specular && L->local_viewer) {
+        eye.x = _mm512_xor_ps(V.x, sign); eye.y = _mm512_xor_ps(V.y, sign); eye.z = _mm512_xor_ps(V.z, sign);
+        eye = normalize16(eye);
+    }
+    __m512 acc_a[3], acc_d[3], acc_s[4];
+    for (int j = 0; j < 4; j++) {
+        if (j < 3) acc_a[j] = acc_d[j] = _mm512_setzero_ps();
+        acc_s[j] = _mm512_setzero_ps();
+    }
+    for (int k = 0; k < L->nl; k++) {
+        const struct prepared_light *l = &L->lights[k];
+        struct v3 Lv;
+        __m512 A = bc16(1.0f);
+        __mmask16 on = live;
+        if (l->type == D3DLIGHT_DIRECTIONAL) {
+            Lv.x = bc16(l->dir[0]); Lv.y = bc16(l->dir[1]); Lv.z = bc16(l->dir[2]);
+        } else {
+            Lv.x = _mm512_sub_ps(bc16(l->pos[0]), V.x);
+            Lv.y = _mm512_sub_ps(bc16(l->pos[1]), V.y);
+            Lv.z = _mm512_sub_ps(bc16(l->pos[2]), V.z);
+            const __m512 dist = _mm512_sqrt_ps(dot16(Lv, Lv));
+            on &= _mm512_cmp_ps_mask(dist, bc16(l->range), _CMP_NGT_UQ);
+            const __mmask16 pos = _mm512_cmp_ps_mask(dist, _mm512_setzero_ps(), _CMP_GT_OQ);
+            Lv.x = _mm512_mask_div_ps(Lv.x, pos, Lv.x, dist);
+            Lv.y = _mm512_mask_div_ps(Lv.y, pos, Lv.y, dist);
+            Lv.z = _mm512_mask_div_ps(Lv.z, pos, Lv.z, dist);
+            A = _mm512_div_ps(bc16(1.0f), add16(add16(bc16(l->att0), mul16(bc16(l->att1), dist)),
+                                                mul16(mul16(bc16(l->att2), dist), dist)));
+            A = _mm512_min_ps(A, bc16(FLT_MAX));
+            if (l->type == D3DLIGHT_SPOT) {
+                const struct v3 sd = {bc16(l->dir[0]), bc16(l->dir[1]), bc16(l->dir[2])};
+                const __m512 rho = _mm512_xor_ps(dot16(Lv, sd), sign);
+                const __mmask16 outer = on & ~_mm512_cmp_ps_mask(rho, bc16(l->cos_theta), _CMP_GT_OQ);
+                on &= ~(outer & _mm512_cmp_ps_mask(rho, bc16(l->cos_phi), _CMP_LE_OQ));
+                const __mmask16 fall = outer & on;
+                if (fall) {
+                    const __m512 t = _mm512_div_ps(_mm512_sub_ps(rho, bc16(l->cos_phi)),
+                                                   bc16(l->cos_theta - l->cos_phi));
+                    A = _mm512_mask_mul_ps(A, fall, A, pow16(t, l->falloff, fall));
+                }
+            }
+        }
+        if (!on) continue;
+        for (int j = 0; j < 3; j++) acc_a[j] = _mm512_mask_add_ps(acc_a[j], on, acc_a[j], mul16(bc16(l->ambient[j]), A));
+        if (!L->has_normal) continue;
+        const __m512 ndl = sat16(dot16(N, Lv));
+        on &= _mm512_cmp_ps_mask(ndl, _mm512_setzero_ps(), _CMP_GT_OQ);
+        if (!on) continue;
+        const __m512 ndlA = mul16(ndl, A);
+        for (int j = 0; j < 3; j++) acc_d[j] = _mm512_mask_add_ps(acc_d[j], on, acc_d[j], mul16(bc16(l->diffuse[j]), ndlA));
+        if (!L->specular) continue;
+        const struct v3 H = normalize16((struct v3){add16(Lv.x, eye.x), add16(Lv.y, eye.y), add16(Lv.z, eye.z)});
+        const __m512 ndh = sat16(dot16(N, H));
+        on &= _mm512_cmp_ps_mask(ndh, _mm512_setzero_ps(), _CMP_GT_OQ);
+        if (!on) continue;
+        const __m512 f = mul16(pow16(ndh, L->power, on), A);
+        for (int j = 0; j < 4; j++) acc_s[j] = _mm512_mask_add_ps(acc_s[j], on, acc_s[j], mul16(bc16(l->specular[j]), f));
+    }
+
+    const float *c0 = decl->color[0] >= 0 ? in->color0[i0] : NULL;
+    const float *c1 = decl->color[1] >= 0 ? in->color1[i0] : NULL;
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i idx = _mm512_mullo_epi32(lane, _mm512_set1_epi32(nv));
+    float *o = vary + (size_t)i0 * nv;
+    for (int j = 0; j < 3; j++) {
+        const __m512 ce = source16(L, MAT_EMISSIVE, j, c0, c1, live), ca = source16(L, MAT_AMBIENT, j, c0, c1, live),
+                     cd = source16(L, MAT_DIFFUSE, j, c0, c1, live);
+        const __m512 out = sat16(add16(add16(ce, mul16(ca, add16(bc16(L->ga[j]), finite16(acc_a[j])))),
+                                       mul16(cd, finite16(acc_d[j]))));
+        _mm512_mask_i32scatter_ps(o + j, live, idx, out, 4);
+    }
+    _mm512_mask_i32scatter_ps(o + 3, live, idx, sat16(source16(L, MAT_DIFFUSE, 3, c0, c1, live)), 4);
+    if (nv > 4)
+        for (int j = 0; j < 4; j++) {
+            const __m512 cs = source16(L, MAT_SPECULAR, j, c0, c1, live);
+            _mm512_mask_i32scatter_ps(o + 4 + j, live, idx, sat16(mul16(cs, finite16(acc_s[j]))), 4);
+        }
+}
+#endif
+
 void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const struct fetched *in,
                     uint32_t n, float *vary, int nv)
 {
     const struct derived *d = &ctx->d;
     const struct lighting *L = &d->lighting;
+#if HAVE_AVX512
+    if (!(ctx->state.options & (D3D9EMU_OPT_NO_SIMD | D3D9EMU_OPT_FORCE_GENERIC))) {
+        for (uint32_t i = 0; i < n; i += 16) {
+            const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
+            light_block16(d, decl, in, i, live, vary, nv);
+        }
+        return;
+    }
+#endif
     for (uint32_t i = 0; i < n; i++) {
         float V[3], N[3];
         camera_space(d, in->pos[i], L->has_normal ? in->normal[i] : NULL, V, N);

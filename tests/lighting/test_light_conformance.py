@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from d3d9emu import *
+from d3d9emu._ffi import lib
 from helpers import make_device
 from lightkit import Vertices, set_lights, set_matrices, set_states, to_bytes
 from lightref import DIRECTIONAL, POINT, SPOT, active_lights, combine, evaluate, light_sums
@@ -347,3 +348,30 @@ def test_random_scenes_through_declarations():
             assert np.abs(gs - rs)[keep].max(initial=0) <= TOL, seed
         compared += keep.sum()
     assert compared >= 0.9 * 40 * N_VERTICES
+
+
+def _lit_bits(scene, simd):
+    dev = make_device(16, 16, depth=None)
+    if not simd:
+        dev._state.options |= lib.D3D9EMU_OPT_NO_SIMD
+    set_matrices(dev, scene["world"], scene["view"])
+    set_lights(dev, scene["lights"], scene["enabled"])
+    dev.SetMaterial(_material(scene["material"]))
+    set_states(dev, scene["states"])
+    out = Vertices(dev, *scene["vertices"]).lit()
+    return [np.asarray(c, np.float32).view(np.uint32) for c in out]
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-20, 1e19], ids=["unit", "tiny", "huge"])
+def test_simd_lighting_is_bit_identical_to_scalar(scale):
+    """The 16-lane lighting loop (light.c, AVX-512 builds) against the scalar loop that
+    D3D9EMU_OPT_NO_SIMD selects: every float of every vertex, bit for bit, on the random scenes
+    (every light type, range, spot cone, attenuation, material source and lighting state; 40
+    vertices, so a block of 16 has a tail), also scaled to tiny and huge coordinates where
+    distances underflow and overflow."""
+    for seed in range(120):
+        scene = random_scene(seed)
+        pos, nrm, c1, c2 = scene["vertices"]
+        scene["vertices"] = (pos * scale, nrm, c1, c2)
+        for fast, slow in zip(_lit_bits(scene, True), _lit_bits(scene, False)):
+            assert np.array_equal(fast, slow), "scene %d" % seed
