@@ -72,9 +72,8 @@ static int culled(const struct derived *d, int64_t area)
 
 static int64_t snapped_area(const struct pvert *a, const struct pvert *b, const struct pvert *c)
 {
-    if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy) || !screen_ok(c->sx, c->sy)) return 0;
-    int64_t x0 = snap(a->sx), y0 = snap(a->sy), x1 = snap(b->sx), y1 = snap(b->sy);
-    int64_t x2 = snap(c->sx), y2 = snap(c->sy);
+    if (!(a->on_screen && b->on_screen && c->on_screen)) return 0;
+    const int64_t x0 = a->X, y0 = a->Y, x1 = b->X, y1 = b->Y, x2 = c->X, y2 = c->Y;
     return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
 }
 
@@ -199,9 +198,8 @@ static int triangle_survives(const struct context *ctx, const uint32_t idx[3], i
                                  (d->phong ? PHONG_PIXEL_COST : 1);
         return 2;
     }
-    if (!screen_ok(a->sx, a->sy) || !screen_ok(b->sx, b->sy) || !screen_ok(c->sx, c->sy)) return 0;
-    int64_t X0 = snap(a->sx), Y0 = snap(a->sy), X1 = snap(b->sx), Y1 = snap(b->sy);
-    int64_t X2 = snap(c->sx), Y2 = snap(c->sy);
+    if (!(a->on_screen && b->on_screen && c->on_screen)) return 0;
+    const int64_t X0 = a->X, Y0 = a->Y, X1 = b->X, Y1 = b->Y, X2 = c->X, Y2 = c->Y;
     int64_t area = (X1 - X0) * (Y2 - Y0) - (X2 - X0) * (Y1 - Y0);
     if (culled(d, area)) return 0;
     int64_t ymin = Y0 < Y1 ? (Y0 < Y2 ? Y0 : Y2) : (Y1 < Y2 ? Y1 : Y2);

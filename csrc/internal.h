@@ -45,13 +45,17 @@
 
 #define W_EPSILON 1e-300
 
-/* A transformed vertex. sx, sy, sz, rhw are valid when code == 0. */
+/* A transformed vertex. sx, sy, sz, rhw are valid when code == 0; X, Y are sx, sy snapped
+ * to the subpixel grid (snap_vertex) when on_screen, done once per vertex rather than once
+ * per triangle that uses it. */
 struct pvert {
     double clip[4];
     double sx, sy;
+    int64_t X, Y;
     float sz, rhw;
     float psize;
     uint32_t code;
+    int on_screen;
 };
 
 /* Inputs decoded from the streams, one float4 per vertex and input. */
@@ -314,6 +318,26 @@ static inline int64_t floordiv64(int64_t n, int64_t d)   /* d > 0 */
     return q;
 }
 
+/* Screen positions setup accepts: the guard band, with room for rounding. Anything else
+ * (which clipping should never produce) is dropped rather than overflow the fixed point. */
+static inline int screen_ok(double sx, double sy)
+{
+    const double lim = 2.0 * D3D9EMU_GUARD_BAND;
+    return fabs(sx) <= lim && fabs(sy) <= lim;   /* false for NaN */
+}
+
+static inline int64_t snap(double s)
+{
+    return (int64_t)floor(s * (double)SUBPIX + 0.5);
+}
+
+static inline void snap_vertex(struct pvert *p)
+{
+    p->on_screen = screen_ok(p->sx, p->sy);
+    p->X = p->on_screen ? snap(p->sx) : 0;
+    p->Y = p->on_screen ? snap(p->sy) : 0;
+}
+
 /* Project a clip-space vertex to the screen. The operation order is part of the contract
  * with the reference device (d3d9emu/ref), which repeats it in float64 to snap identically. */
 static inline void project_vertex(const struct derived *d, struct pvert *p)
@@ -323,6 +347,7 @@ static inline void project_vertex(const struct derived *d, struct pvert *p)
     p->sy = d->vy + (1.0 - p->clip[1] / w) * (d->vh * 0.5);
     p->sz = (float)((double)d->minz + (p->clip[2] / w) * ((double)d->maxz - (double)d->minz));
     p->rhw = (float)(1.0 / w);
+    snap_vertex(p);
 }
 
 /* Signed distance of a clip-space point to clip plane i (negative = outside). The clip codes
@@ -389,17 +414,5 @@ static inline float state_float(const struct d3d9emu_state *s, int rs)
     return f;
 }
 
-/* Screen positions setup accepts: the guard band, with room for rounding. Anything else
- * (which clipping should never produce) is dropped rather than overflow the fixed point. */
-static inline int screen_ok(double sx, double sy)
-{
-    const double lim = 2.0 * D3D9EMU_GUARD_BAND;
-    return fabs(sx) <= lim && fabs(sy) <= lim;   /* false for NaN */
-}
-
-static inline int64_t snap(double s)
-{
-    return (int64_t)floor(s * (double)SUBPIX + 0.5);
-}
 
 #endif

@@ -75,9 +75,9 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
     }
     int64_t X[3], Y[3];
     for (int i = 0; i < 3; i++) {
-        if (!screen_ok(v[i]->sx, v[i]->sy)) return;
-        X[i] = snap(v[i]->sx);
-        Y[i] = snap(v[i]->sy);
+        if (!v[i]->on_screen) return;
+        X[i] = v[i]->X;
+        Y[i] = v[i]->Y;
     }
     int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
     if (area == 0) return;

@@ -231,6 +231,7 @@ void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uin
             o->clip[3] = cw;
             o->sx = q[0];
             o->sy = q[1];
+            snap_vertex(o);
             o->sz = (float)((double)d->minz + (double)q[2] * zscale);
             o->rhw = (float)rhw;
             /* the clip planes tested on the screen values directly (exact, no divisions) */
