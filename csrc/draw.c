@@ -35,18 +35,33 @@ static int vertex_run(struct context *ctx, const struct d3d9emu_draw *draw, uint
         *n = (uint32_t)nidx;
         return 1;
     }
-    int64_t lo = INT64_MAX, hi = INT64_MIN;
-    const int64_t base = draw->base_vertex;
-    for (uint64_t k = 0; k < nidx; k++) {
-        int64_t v = base + (draw->index_size == 2 ? (int64_t)((const uint16_t *)draw->indices)[k]
-                                                  : (int64_t)((const uint32_t *)draw->indices)[k]);
-        if (v < 0 || v >= limit) {
-            ctx->error.index_position = (int64_t)k;
-            ctx->error.vertex = v;
-            return 0;
+    /* the smallest and largest index, in a branch-free loop that vectorises; only a draw
+     * with a bad index is scanned again, for the first bad one */
+    uint32_t imin = UINT32_MAX, imax = 0;
+    if (draw->index_size == 2) {
+        const uint16_t *ix = draw->indices;
+        for (uint64_t k = 0; k < nidx; k++) {
+            imin = ix[k] < imin ? ix[k] : imin;
+            imax = ix[k] > imax ? ix[k] : imax;
         }
-        if (v < lo) lo = v;
-        if (v > hi) hi = v;
+    } else {
+        const uint32_t *ix = draw->indices;
+        for (uint64_t k = 0; k < nidx; k++) {
+            imin = ix[k] < imin ? ix[k] : imin;
+            imax = ix[k] > imax ? ix[k] : imax;
+        }
+    }
+    const int64_t base = draw->base_vertex, lo = base + imin, hi = base + imax;
+    if (lo < 0 || hi >= limit) {
+        for (uint64_t k = 0; k < nidx; k++) {
+            int64_t v = base + (draw->index_size == 2 ? (int64_t)((const uint16_t *)draw->indices)[k]
+                                                      : (int64_t)((const uint32_t *)draw->indices)[k]);
+            if (v < 0 || v >= limit) {
+                ctx->error.index_position = (int64_t)k;
+                ctx->error.vertex = v;
+                return 0;
+            }
+        }
     }
     *first = (uint32_t)lo;
     *n = (uint32_t)(hi - lo + 1);
