@@ -95,9 +95,9 @@ static void triangle_body(struct context *ctx, uint32_t i0, uint32_t i1, uint32_
 {
     const struct derived *d = &ctx->d;
     const int nv = d->nv;
-    const struct pvert *v[3] = {&ctx->pv[i0], &ctx->pv[i1], &ctx->pv[i2]};
-    const float *var[3] = {ctx->vary + (size_t)i0 * nv, ctx->vary + (size_t)i1 * nv,
-                           ctx->vary + (size_t)i2 * nv};
+    const struct pvert *v[3] = {&ctx->vs.pv[i0], &ctx->vs.pv[i1], &ctx->vs.pv[i2]};
+    const float *var[3] = {ctx->vs.vary + (size_t)i0 * nv, ctx->vs.vary + (size_t)i1 * nv,
+                           ctx->vs.vary + (size_t)i2 * nv};
     uint32_t c0 = v[0]->code, c1 = v[1]->code, c2 = v[2]->code;
     if ((c0 | c1 | c2) & CLIP_INVALID) return;
     if (c0 & c1 & c2) return;                    /* all outside one plane */
@@ -186,7 +186,7 @@ static int triangle_survives(const struct context *ctx, const uint32_t idx[3], i
                              uint64_t *cost)
 {
     const struct derived *d = &ctx->d;
-    const struct pvert *a = &ctx->pv[idx[0]], *b = &ctx->pv[idx[1]], *c = &ctx->pv[idx[2]];
+    const struct pvert *a = &ctx->vs.pv[idx[0]], *b = &ctx->vs.pv[idx[1]], *c = &ctx->vs.pv[idx[2]];
     uint32_t c0 = a->code, c1 = b->code, c2 = c->code;
     if ((c0 | c1 | c2) & CLIP_INVALID) return 0;
     if (c0 & c1 & c2) return 0;
@@ -296,14 +296,14 @@ void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint3
         for (uint32_t k = 0; k < n; k++) {
             uint32_t ka = draw->primitive_type == D3DPT_LINELIST ? 2 * k : k;
             uint32_t a = local_vertex(draw, ka, first), b = local_vertex(draw, ka + 1, first);
-            const float *va = ctx->vary + (size_t)a * nv, *vb = ctx->vary + (size_t)b * nv;
-            draw_line(ctx, &ctx->pv[a], &ctx->pv[b], va, vb, ctx->d.fs.flat ? va : NULL);
+            const float *va = ctx->vs.vary + (size_t)a * nv, *vb = ctx->vs.vary + (size_t)b * nv;
+            draw_line(ctx, &ctx->vs.pv[a], &ctx->vs.pv[b], va, vb, ctx->d.fs.flat ? va : NULL);
         }
         break;
     case D3DPT_POINTLIST:
         for (uint32_t k = 0; k < n; k++) {
             uint32_t a = local_vertex(draw, k, first);
-            draw_point(ctx, &ctx->pv[a], ctx->vary + (size_t)a * nv);
+            draw_point(ctx, &ctx->vs.pv[a], ctx->vs.vary + (size_t)a * nv);
         }
         break;
     default:

@@ -25,9 +25,8 @@ void d3d9emu_context_free(struct d3d9emu_context *c)
         free(ctx->lists->list[1]);
         free(ctx->lists);
     }
-    free(ctx->pv);
-    free(ctx->vary);
-    free(ctx->in_block);
+    free_scratch(&ctx->vs);
+    free_scratch(&ctx->worker_vs);
     free(ctx);
 }
 
@@ -48,10 +47,10 @@ struct d3d9emu_error *d3d9emu_context_error(struct d3d9emu_context *c)
 
 /* Room for n transformed vertices (+ their varyings) and n fetched inputs. Returns 0 on
  * allocation failure, leaving the old buffers intact. */
-int ctx_reserve_vertices(struct context *ctx, size_t n)
+int reserve_scratch(struct scratch *vs, size_t n)
 {
-    if (n <= ctx->cap_vertices) return 1;
-    size_t cap = ctx->cap_vertices ? ctx->cap_vertices : 1024;
+    if (n <= vs->cap) return 1;
+    size_t cap = vs->cap ? vs->cap : 1024;
     while (cap < n) cap *= 2;
     struct pvert *pv = malloc(cap * sizeof(*pv));
     float *vary = malloc(cap * MAXV * sizeof(float));
@@ -63,20 +62,26 @@ int ctx_reserve_vertices(struct context *ctx, size_t n)
         free(block);
         return 0;
     }
-    free(ctx->pv);
-    free(ctx->vary);
-    free(ctx->in_block);
-    ctx->pv = pv;
-    ctx->vary = vary;
-    ctx->in_block = block;
+    free_scratch(vs);
+    vs->pv = pv;
+    vs->vary = vary;
+    vs->in_block = block;
     float (*f4)[4] = block;
-    ctx->in.pos = f4;
-    ctx->in.normal = f4 + cap;
-    ctx->in.color0 = f4 + 2 * cap;
-    ctx->in.color1 = f4 + 3 * cap;
-    ctx->in.psize = (float *)(f4 + 4 * cap);
-    ctx->cap_vertices = cap;
+    vs->in.pos = f4;
+    vs->in.normal = f4 + cap;
+    vs->in.color0 = f4 + 2 * cap;
+    vs->in.color1 = f4 + 3 * cap;
+    vs->in.psize = (float *)(f4 + 4 * cap);
+    vs->cap = cap;
     return 1;
+}
+
+void free_scratch(struct scratch *vs)
+{
+    free(vs->pv);
+    free(vs->vary);
+    free(vs->in_block);
+    memset(vs, 0, sizeof(*vs));
 }
 
 static void fill_rows(uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0, int32_t y0, int32_t x1,

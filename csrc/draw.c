@@ -79,7 +79,7 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
     if (draw->index_size != 0 && draw->index_size != 2 && draw->index_size != 4)
         return (HRESULT)D3DERR_INVALIDCALL;
     if (!vertex_run(ctx, draw, nidx, first, n)) return (HRESULT)D3DERR_INVALIDCALL;
-    if (!ctx_reserve_vertices(ctx, *n)) return (HRESULT)E_OUTOFMEMORY;
+    if (!reserve_scratch(&ctx->vs, *n)) return (HRESULT)E_OUTOFMEMORY;
     return D3D_OK;
 }
 
@@ -289,7 +289,7 @@ static double screen_area(const struct context *ctx, uint32_t n)
 {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (uint32_t i = 0; i < n; i++) {
-        const struct pvert *p = &ctx->pv[i];
+        const struct pvert *p = &ctx->vs.pv[i];
         if (p->code) continue;
         if (p->sx < x0) x0 = p->sx;
         if (p->sx > x1) x1 = p->sx;
@@ -406,7 +406,7 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     fetch_inputs(ctx, &d, first, 0, n);
     process_vertices(ctx, d.decl, 0, n);
     for (uint32_t i = 0; i < n; i++) {
-        struct pvert *p = &ctx->pv[i];
+        struct pvert *p = &ctx->vs.pv[i];
         /* vertices outside the clip volume were not projected by the vertex stage; at w = 0
          * the division gives inf or NaN, which is what x / w is there */
         if (!d.decl->pretransformed && p->code != 0) project_vertex(&ctx->d, p);
@@ -414,8 +414,8 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
         out[i].y = (float)p->sy;
         out[i].z = p->sz;
         out[i].rhw = p->rhw;
-        memcpy(out[i].diffuse, ctx->vary + (size_t)i * 8, 16);
-        memcpy(out[i].specular, ctx->vary + (size_t)i * 8 + 4, 16);
+        memcpy(out[i].diffuse, ctx->vs.vary + (size_t)i * 8, 16);
+        memcpy(out[i].specular, ctx->vs.vary + (size_t)i * 8 + 4, 16);
     }
     return D3D_OK;
 }

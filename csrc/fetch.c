@@ -120,7 +120,7 @@ void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t
                   uint32_t k1)
 {
     const struct d3d9emu_vdecl *decl = draw->decl;
-    struct fetched *in = &ctx->in;
+    struct fetched *in = &ctx->vs.in;
     const uint32_t v0 = first + k0, n = k1 - k0;
     fetch_one(draw, decl->position, v0, n, in->pos + k0);
     if (decl->normal >= 0) fetch_one(draw, decl->normal, v0, n, in->normal + k0);

@@ -175,6 +175,15 @@ typedef void (*span_fn)(struct context *ctx, const struct tri *t, int y, int xl,
 typedef void (*small_fn)(struct context *ctx, const struct tri *t, const int64_t X[3],
                          const int64_t Y[3], int row0, int row1);
 
+/* Vertex scratch, grown on demand: fetched inputs, transformed vertices, their varyings. */
+struct scratch {
+    struct pvert *pv;
+    float *vary;
+    struct fetched in;
+    void *in_block;
+    size_t cap;
+};
+
 struct context {
     struct d3d9emu_state state;
     struct d3d9emu_stats stats;
@@ -203,13 +212,14 @@ struct context {
     int cached, lighting_fresh;
     span_fn span;
     small_fn small;               /* NULL when no small-triangle path applies */
-    /* scratch, grown on demand */
-    struct pvert *pv;
-    float *vary;
-    size_t cap_vertices;
-    struct fetched in;
-    void *in_block;
-    size_t cap_in;
+    struct scratch vs;            /* the vertices of the current draw */
+    /* Shared draws whose threads transform separate vertex ranges (private_vertices, see
+     * draw.c): the worker's scratch (owned by the caller's context, lent to the worker's
+     * copy), and per survivor list the scratch its vertex indices refer to. */
+    struct scratch worker_vs;
+    struct scratch list_vs[2];
+    int private_vertices;
+    uint32_t vrange[2][2];        /* [lo, hi) local vertex range per thread, indexed draws */
 };
 
 #define SHARE_UNIT 64
@@ -262,7 +272,8 @@ int cpu_count(void);
 double now_seconds(void);
 
 /* context.c */
-int ctx_reserve_vertices(struct context *ctx, size_t n);
+int reserve_scratch(struct scratch *vs, size_t n);
+void free_scratch(struct scratch *vs);
 
 /* fetch.c */
 void fetch_inputs(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0,

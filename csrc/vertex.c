@@ -209,11 +209,11 @@ void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uin
     const struct derived *d = &ctx->d;
     const int nv = d->nv;
     const uint32_t n = k1 - k0;
-    struct fetched view = {ctx->in.pos + k0, ctx->in.normal + k0, ctx->in.color0 + k0,
-                           ctx->in.color1 + k0, ctx->in.psize + k0};
+    struct fetched view = {ctx->vs.in.pos + k0, ctx->vs.in.normal + k0, ctx->vs.in.color0 + k0,
+                           ctx->vs.in.color1 + k0, ctx->vs.in.psize + k0};
     const struct fetched *in = &view;
-    struct pvert *pv = ctx->pv + k0;
-    float *vary = ctx->vary + (size_t)k0 * nv;
+    struct pvert *pv = ctx->vs.pv + k0;
+    float *vary = ctx->vs.vary + (size_t)k0 * nv;
 
     if (decl->pretransformed) {
         /* XYZRHW: x, y are screen pixels, z is depth, rhw = 1/w (0 read as 1, as Wine and
