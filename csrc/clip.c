@@ -258,12 +258,16 @@ uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, 
 /* Second part: every thread draws (its rows of) the listed triangles, in list order. The
  * rows kept in the list spare a thread reading the vertices of the other thread's triangles
  * (often from the other core's cache). */
-void draw_triangle_list(struct context *ctx, const struct survivor *list, uint32_t count)
+void draw_triangle_list(struct context *ctx, const struct survivor *list, uint32_t count,
+                        const struct scratch *vs)
 {
+    const struct scratch own = ctx->vs;
+    ctx->vs = *vs;                /* the vertices the list's indices refer to */
     for (uint32_t m = 0; m < count; m++) {
         const struct survivor *t = &list[m];
         if (owns_rows(ctx, t->r0, t->r1)) triangle_body(ctx, t->v[0], t->v[1], t->v[2]);
     }
+    ctx->vs = own;
 }
 
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first)

@@ -108,6 +108,7 @@ struct d3d9emu_stats {
     uint64_t fast_spans;
     uint64_t generic_spans;
     uint64_t threaded_draws;   /* draws shared with the worker thread */
+    uint64_t private_vertex_draws; /* of those, draws whose threads transformed their own vertices */
     uint64_t busy_ns_main;     /* time each thread worked on shared draws */
     uint64_t busy_ns_worker;
     uint64_t threaded_fills;   /* Clear fills shared with the worker thread */

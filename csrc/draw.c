@@ -155,6 +155,89 @@ static int split_by_cost(const struct context *ctx, const struct shared_lists *L
     return y < d->ry1 ? y : d->ry1;
 }
 
+/* The local vertex range [lo, hi) that triangles [k0, k1) of a list or strip use (indices
+ * already validated by vertex_run). */
+static void triangle_vertices(const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0, uint32_t k1,
+                              uint32_t *lo, uint32_t *hi)
+{
+    *lo = *hi = 0;
+    if (k0 >= k1) return;
+    const int strip = draw->primitive_type == D3DPT_TRIANGLESTRIP;
+    const uint64_t i0 = strip ? k0 : 3ull * k0, i1 = strip ? (uint64_t)k1 + 2 : 3ull * k1;
+    if (draw->index_size == 0) {
+        *lo = (uint32_t)(draw->first_vertex + i0 - first);
+        *hi = (uint32_t)(draw->first_vertex + i1 - first);
+        return;
+    }
+    uint32_t imin = UINT32_MAX, imax = 0;
+    if (draw->index_size == 2) {
+        const uint16_t *ix = draw->indices;
+        for (uint64_t k = i0; k < i1; k++) {
+            imin = ix[k] < imin ? ix[k] : imin;
+            imax = ix[k] > imax ? ix[k] : imax;
+        }
+    } else {
+        const uint32_t *ix = draw->indices;
+        for (uint64_t k = i0; k < i1; k++) {
+            imin = ix[k] < imin ? ix[k] : imin;
+            imax = ix[k] > imax ? ix[k] : imax;
+        }
+    }
+    *lo = (uint32_t)((int64_t)draw->base_vertex + imin - first);
+    *hi = (uint32_t)((int64_t)draw->base_vertex + imax - first + 1);
+}
+
+/* The triangles [p0, p1) this thread filters in a shared solid draw. */
+static void thread_triangles(const struct context *ctx, uint32_t count, uint32_t *p0, uint32_t *p1)
+{
+    const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
+    *p0 = ctx->tid == 0 ? 0 : mid;
+    *p1 = ctx->tid == 0 ? mid : count;
+}
+
+/* Both threads draw both survivor lists, each its own rows, split where the estimated cost
+ * is shared as the learned raster share says. */
+static void draw_survivors(struct context *ctx)
+{
+    struct shared_lists *L = ctx->lists;
+    uint64_t total;
+    ctx->split_y = split_by_cost(ctx, L, &total);
+    if (ctx->tid == 0) note_split(ctx, total);
+    draw_triangle_list(ctx, L->list[0], L->count[0], &ctx->list_vs[0]);
+    draw_triangle_list(ctx, L->list[1], L->count[1], &ctx->list_vs[1]);
+}
+
+/* A shared solid draw whose threads transform separate vertex ranges: each transforms the
+ * vertices of its own triangles (into its own scratch; a vertex both halves use is
+ * transformed twice, identically) and filters those triangles at once, while they are in
+ * cache - one meeting fewer than run_chunk's, and no vertex read from the other core. */
+static void run_chunk_private(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
+                              uint32_t n)
+{
+    struct shared_lists *L = ctx->lists;
+    uint32_t p0, p1, lo, hi;
+    thread_triangles(ctx, draw->primitive_count, &p0, &p1);
+    if (draw->index_size == 0) {
+        triangle_vertices(draw, first, p0, p1, &lo, &hi);
+    } else {
+        lo = ctx->vrange[ctx->tid][0];
+        hi = ctx->vrange[ctx->tid][1];
+    }
+    double t0 = now_seconds();
+    if (lo < hi) {
+        fetch_inputs(ctx, draw, first, lo, hi);
+        process_vertices(ctx, draw->decl, lo, hi);
+    }
+    L->count[ctx->tid] = filter_triangles(ctx, draw, first, p0, p1, L->list[ctx->tid], L->cost[ctx->tid]);
+    ctx->busy[PHASE_FRONT] += now_seconds() - t0;
+    pool_barrier(ctx->pool);
+    t0 = now_seconds();
+    draw_survivors(ctx);
+    ctx->busy[PHASE_RASTER] += now_seconds() - t0;
+    pool_barrier(ctx->pool);
+    if (ctx->tid == 0) ctx->stats.vertices += n;
+}
+
 /* One run of vertices [first, first + n) and its primitives. With two threads each transforms
  * its share of the vertices (split) and they meet; for solid triangles each then filters its
  * share of the triangles and they meet again; both walk the survivors (or, for lines and
@@ -164,6 +247,10 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
                       int split)
 {
     const int threaded = ctx->nthreads == 2;
+    if (threaded && split && ctx->private_vertices) {
+        run_chunk_private(ctx, draw, first, n);
+        return;
+    }
     uint32_t k0 = 0, k1 = n;
     if (split && threaded) {
         uint32_t mid = (uint32_t)((uint64_t)n * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
@@ -183,19 +270,14 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
          * are dropped once, not by both), then both draw the survivors in order, split at the
          * row that shares their estimated cost */
         struct shared_lists *L = ctx->lists;
-        const uint32_t count = draw->primitive_count;
-        const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
-        const uint32_t p0 = ctx->tid == 0 ? 0 : mid, p1 = ctx->tid == 0 ? mid : count;
+        uint32_t p0, p1;
+        thread_triangles(ctx, draw->primitive_count, &p0, &p1);
         L->count[ctx->tid] = filter_triangles(ctx, draw, first, p0, p1, L->list[ctx->tid],
                                               L->cost[ctx->tid]);
         ctx->busy[PHASE_FRONT] += now_seconds() - t0;
         pool_barrier(ctx->pool);
         t0 = now_seconds();
-        uint64_t total;
-        ctx->split_y = split_by_cost(ctx, L, &total);
-        if (ctx->tid == 0) note_split(ctx, total);
-        draw_triangle_list(ctx, L->list[0], L->count[0]);
-        draw_triangle_list(ctx, L->list[1], L->count[1]);
+        draw_survivors(ctx);
     } else {
         draw_primitives(ctx, draw, first);
     }
@@ -299,6 +381,30 @@ static double screen_area(const struct context *ctx, uint32_t n)
     return x1 > x0 && y1 > y0 ? (x1 - x0) * (y1 - y0) : 0.0;
 }
 
+/* Whether the threads of this shared draw transform separate vertex ranges: for triangle
+ * lists and strips, when the two halves' triangles use vertex ranges that overlap little
+ * (meshes whose index order follows their vertex order: grids, D3DX shapes; non-indexed
+ * draws always), and the worker's scratch can be had. */
+static void choose_private_vertices(struct context *ctx, const struct thread_job *job)
+{
+    const struct d3d9emu_draw *draw = job->draw;
+    const uint32_t type = draw->primitive_type;
+    ctx->private_vertices = 0;
+    if (!job->split || job->vertices_done || !solid_triangles(ctx, draw) ||
+        (type != D3DPT_TRIANGLELIST && type != D3DPT_TRIANGLESTRIP))
+        return;
+    if (draw->index_size != 0) {
+        const uint32_t count = draw->primitive_count;
+        const uint32_t mid = (uint32_t)((uint64_t)count * (uint64_t)ctx->share[PHASE_FRONT] / SHARE_UNIT);
+        triangle_vertices(draw, job->first, 0, mid, &ctx->vrange[0][0], &ctx->vrange[0][1]);
+        triangle_vertices(draw, job->first, mid, count, &ctx->vrange[1][0], &ctx->vrange[1][1]);
+        const uint64_t both = (uint64_t)(ctx->vrange[0][1] - ctx->vrange[0][0]) +
+                              (ctx->vrange[1][1] - ctx->vrange[1][0]);
+        if (both > (uint64_t)job->n + job->n / 16) return;
+    }
+    ctx->private_vertices = reserve_scratch(&ctx->worker_vs, job->n);
+}
+
 /* Start the worker on a copy of the context (tid 1); the caller continues as tid 0. */
 static int start_worker(struct context *ctx, struct thread_job *job)
 {
@@ -316,7 +422,12 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     ctx->share[PHASE_RASTER] = ctx->learned[ctx->size_class][PHASE_RASTER];
     split_by_rows(ctx);
     ctx->busy[PHASE_FRONT] = ctx->busy[PHASE_RASTER] = 0.0;
+    ctx->tid = 0;
+    choose_private_vertices(ctx, job);
+    ctx->list_vs[0] = ctx->vs;
+    ctx->list_vs[1] = ctx->private_vertices ? ctx->worker_vs : ctx->vs;
     memcpy(ctx->worker, ctx, sizeof(*ctx));
+    ctx->worker->vs = ctx->list_vs[1];
     ctx->worker->tid = 1;
     ctx->worker->nthreads = 2;
     memset(&ctx->worker->stats, 0, sizeof(ctx->worker->stats));
@@ -325,6 +436,7 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     job->ctx = ctx->worker;
     pool_post(ctx->pool, worker_draw, job);
     ctx->stats.threaded_draws++;
+    ctx->stats.private_vertex_draws += (uint64_t)ctx->private_vertices;
     return 1;
 }
 

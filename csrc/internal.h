@@ -297,7 +297,8 @@ void phong_pixel(const struct derived *d, const float *p, float out[4]);
 void draw_primitives(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first);
 uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
                           uint32_t k0, uint32_t k1, struct survivor *out, uint64_t cost[COST_BINS]);
-void draw_triangle_list(struct context *ctx, const struct survivor *list, uint32_t count);
+void draw_triangle_list(struct context *ctx, const struct survivor *list, uint32_t count,
+                        const struct scratch *vs);
 
 /* setup.c */
 void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float *var[3],

@@ -75,23 +75,84 @@ def lit_grid(dev):
                                D3DFMT_INDEX16, verts, 24)
 
 
+def grid_mesh(n, order):
+    """An n x n lit grid's vertices and its triangles' indices, in row order or shuffled."""
+    xs = np.linspace(-20, 20, n, dtype=np.float32)
+    gx, gz = np.meshgrid(xs, xs)
+    verts = np.zeros((n * n, 6), np.float32)
+    verts[:, 0], verts[:, 1], verts[:, 2] = gx.ravel(), np.cos(gz.ravel()) * 0.5, gz.ravel()
+    verts[:, 4] = 1.0
+    tris = []
+    for i in range(n - 1):
+        for j in range(n - 1):
+            a, b, c_, d = i * n + j, i * n + j + 1, (i + 1) * n + j, (i + 1) * n + j + 1
+            tris += [(a, c_, b), (b, c_, d)]
+    tris = np.array(tris, np.uint16)
+    if order == "shuffled":
+        tris = tris[np.random.default_rng(3).permutation(len(tris))]
+    return verts, tris
+
+
+def lit_camera(dev):
+    m = D3DMATERIAL9()
+    m.Diffuse = m.Ambient = D3DXCOLOR(1.0, 0.6, 0.2, 1.0)
+    dev.SetMaterial(m)
+    dev.LightEnable(0, TRUE)
+    dev.SetRenderState(D3DRS_AMBIENT, 0xFF202020)
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 3, -15), D3DXVECTOR3(0, 0, 0),
+                                                    D3DXVECTOR3(0, 1, 0)))
+    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 3, 4 / 3, 0.5, 100))
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+
+
+def shuffled_grid(dev):
+    # triangles in random order: the two halves use nearly every vertex, so the threads split
+    # the vertices instead of each transforming its own triangles' (the fallback)
+    verts, tris = grid_mesh(60, "shuffled")
+    lit_camera(dev)
+    dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, len(verts), len(tris), tris.ravel(),
+                               D3DFMT_INDEX16, verts, 24)
+
+
+def strip_grid(dev):
+    # one indexed strip over the grid's rows, joined by degenerate triangles
+    n = 60
+    verts, _ = grid_mesh(n, "rows")
+    idx = []
+    for i in range(n - 1):
+        if i:
+            idx += [idx[-1], i * n]
+        for j in range(n):
+            idx += [i * n + j, (i + 1) * n + j]
+    lit_camera(dev)
+    dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLESTRIP, 0, len(verts), len(idx) - 2, np.array(idx, np.uint16),
+                               D3DFMT_INDEX16, verts, 24)
+
+
 def wireframe_and_points(dev):
     many_triangles(dev)
     dev.SetRenderState(D3DRS_FILLMODE, D3DFILL_WIREFRAME)
     many_triangles(dev)
 
 
-@pytest.mark.parametrize("scene", [big_quads, many_triangles, lit_grid, wireframe_and_points])
+# scene: whether its shared draws have each thread transform its own triangles' vertices
+SCENES = {big_quads: False, many_triangles: True, lit_grid: True, shuffled_grid: False, strip_grid: True,
+          wireframe_and_points: True}
+
+
+@pytest.mark.parametrize("scene", list(SCENES), ids=[f.__name__ for f in SCENES])
 def test_two_threads_bit_identical(scene):
     one = render(1, scene)
     two = render(2, scene)
     assert np.array_equal(one[0], two[0])
     assert np.array_equal(one[1], two[1])
     # the same work was done: every fragment counted once
-    for counter in ("fragments", "triangles", "triangles_clipped", "triangles_rasterized"):
+    for counter in ("fragments", "triangles", "triangles_clipped", "triangles_rasterized", "vertices"):
         assert one[2][counter] == two[2][counter]
     assert one[2]["threaded_draws"] == 0 and two[2]["threaded_draws"] > 0
     assert two[2]["busy_ns_main"] > 0 and two[2]["busy_ns_worker"] > 0
+    assert (two[2]["private_vertex_draws"] > 0) == SCENES[scene]
 
 
 def band_of_triangles(y_lo, y_hi):
