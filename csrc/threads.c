@@ -29,21 +29,23 @@ struct pool {
     atomic_int generation;
 };
 
-/* After a job the worker polls for the next one for this many pause loops (about 0.1 ms)
- * before sleeping: a frame's draws follow each other closely, and a wake-up costs more. */
-#define IDLE_SPINS 3000
+/* After a job the worker polls for the next one for this long before sleeping: a frame's
+ * draws follow each other closely, and so do one frame's read-back and the next one's Clear;
+ * waking a sleeping thread costs tens of microseconds (measured: a shared Clear took as long
+ * as an unshared one when the worker had gone to sleep during the read-back). */
+#define IDLE_SPIN_SECONDS 1e-3
 
 static void *worker_main(void *p)
 {
     struct pool *pool = p;
     int last = 0;
     for (;;) {
-        int spins = 0;
-        while (atomic_load_explicit(&pool->seq, memory_order_acquire) == last && spins < IDLE_SPINS) {
+        const double until = now_seconds() + IDLE_SPIN_SECONDS;
+        for (unsigned spins = 1; atomic_load_explicit(&pool->seq, memory_order_acquire) == last; spins++) {
 #if defined(__x86_64__) || defined(__i386__)
             __builtin_ia32_pause();
 #endif
-            spins++;
+            if (spins % 64 == 0 && now_seconds() > until) break;
         }
         pthread_mutex_lock(&pool->mu);
         while (atomic_load_explicit(&pool->seq, memory_order_acquire) == last && !pool->quit)
