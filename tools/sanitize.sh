@@ -7,7 +7,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 git -C "$top" ls-files -z | (cd "$top" && xargs -0 cp --parents -t "$work")
 cd "$work"
-export D3D9EMU_CFLAGS="-O1 -g -std=c11 -ffp-contract=off -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+# -march=native as the normal build has it, so the SIMD loops are checked too (the portable
+# twins run as well: the tests select them with D3D9EMU_OPT_NO_SIMD).
+native=$([ "$(uname -m)" = x86_64 ] && [ -z "${D3D9EMU_PORTABLE:-}" ] && echo "-march=native" || true)
+export D3D9EMU_CFLAGS="-O1 -g -std=c11 -ffp-contract=off $native -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
 export D3D9EMU_LDFLAGS="-fsanitize=address,undefined"
 python setup.py -q build_ext --inplace 2>&1 | grep -v -i "warn" || true
 syms=$(nm -D d3d9emu/_native*.so)
