@@ -50,7 +50,10 @@ static ALWAYS_INLINE uint32_t to_byte(float c)
 }
 
 /* Per-span view of the row: values at the anchor column and the span's offset from it. Pixel
- * k of the row's walk (x = col0 + k) is interpolated from the anchor, whatever the span. */
+ * k of the row's walk (x = col0 + k) is interpolated from the anchor, whatever the span.
+ * Affine varyings are v + dv k in one rounding (madd); perspective ones, v / w and 1 / w,
+ * keep the separate multiply and add: fused, they moved which pixels next to an edge of
+ * near-zero rhw break down (bench/ACCURACY.md, rhw_extreme_ratio: mean error 0.07 -> 0.47). */
 struct row {
     int i0;                      /* xl - col0 */
     double zrow, dzdx;
@@ -215,9 +218,9 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
         if (phong) {
             for (int i = 0; i < n; i++) {
                 if (!m[i]) continue;
-                float w = persp ? 1.0f / madd(r.diw, (float)(off + i), r.iw) : 1.0f;
+                float w = persp ? 1.0f / (r.iw + r.diw * (float)(off + i)) : 1.0f;
                 float p[MAXV], o[4];
-                for (int j = 0; j < nc; j++) p[j] = madd(r.dv[j], (float)(off + i), r.v[j]) * w;
+                for (int j = 0; j < nc; j++) p[j] = (r.v[j] + r.dv[j] * (float)(off + i)) * w;
                 phong_pixel(&ctx->d, p, o);
                 c[0][i] = o[0]; c[1][i] = o[1]; c[2][i] = o[2]; c[3][i] = o[3];
             }
@@ -231,13 +234,13 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
                         for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
             } else if (persp) {
                 float w[BATCH];
-                for (int i = 0; i < n; i++) w[i] = 1.0f / madd(r.diw, (float)(off + i), r.iw);
+                for (int i = 0; i < n; i++) w[i] = 1.0f / (r.iw + r.diw * (float)(off + i));
                 for (int j = 0; j < 4; j++)
-                    for (int i = 0; i < n; i++) c[j][i] = madd(r.dv[j], (float)(off + i), r.v[j]) * w[i];
+                    for (int i = 0; i < n; i++) c[j][i] = (r.v[j] + r.dv[j] * (float)(off + i)) * w[i];
                 if (spec)
                     for (int j = 0; j < 3; j++)
                         for (int i = 0; i < n; i++)
-                            sp[j][i] = madd(r.dv[4 + j], (float)(off + i), r.v[4 + j]) * w[i];
+                            sp[j][i] = (r.v[4 + j] + r.dv[4 + j] * (float)(off + i)) * w[i];
             } else {
                 for (int j = 0; j < 4; j++)
                     for (int i = 0; i < n; i++) c[j][i] = madd(r.dv[j], (float)(off + i), r.v[j]);
@@ -375,19 +378,19 @@ static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint
     const __m512 one = _mm512_set1_ps(1.0f);
     __m512 w = one;
     if (persp && !flat)
-        w = _mm512_div_ps(one, _mm512_fmadd_ps(_mm512_set1_ps(r->diw), fi, _mm512_set1_ps(r->iw)));
+        w = _mm512_div_ps(one, _mm512_add_ps(_mm512_set1_ps(r->iw), _mm512_mul_ps(_mm512_set1_ps(r->diw), fi)));
     __m512 c[4];
     for (int j = 0; j < 4; j++) {
         const __m512 v = _mm512_set1_ps(flat ? t->flat[j] : r->v[j]), d = _mm512_set1_ps(r->dv[j]);
         if (flat) c[j] = v;
-        else if (persp) c[j] = _mm512_mul_ps(_mm512_fmadd_ps(d, fi, v), w);
+        else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w);
         else c[j] = _mm512_fmadd_ps(d, fi, v);
     }
     if (spec) {
         for (int j = 0; j < 3; j++) {
             const __m512 v = _mm512_set1_ps(r->v[4 + j]), d = _mm512_set1_ps(r->dv[4 + j]);
             __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
-                      : persp ? _mm512_mul_ps(_mm512_fmadd_ps(d, fi, v), w)
+                      : persp ? _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w)
                               : _mm512_fmadd_ps(d, fi, v);
             c[j] = _mm512_add_ps(c[j], sj);
         }
@@ -480,17 +483,17 @@ static ALWAYS_INLINE void fast_loop_scalar(const struct row *r, const struct tri
         const uint32_t zq = (uint32_t)z, old = ztest ? dp[i] : 0;
         const int pass = ztest ? compare(zfunc, zq, old >> 8) : 1;
         const float fi = (float)(r->i0 + i);
-        const float w = persp ? 1.0f / madd(r->diw, fi, r->iw) : 1.0f;
+        const float w = persp ? 1.0f / (r->iw + r->diw * fi) : 1.0f;
         float c[4];
         for (int j = 0; j < 4; j++) {
             if (flat) c[j] = f[j];
-            else if (persp) c[j] = madd(d[j], fi, v[j]) * w;
+            else if (persp) c[j] = (v[j] + d[j] * fi) * w;
             else c[j] = madd(d[j], fi, v[j]);
         }
         if (spec) {
             for (int j = 0; j < 3; j++) {
                 if (flat) c[j] += f[4 + j];
-                else if (persp) c[j] += madd(d[4 + j], fi, v[4 + j]) * w;
+                else if (persp) c[j] += (v[4 + j] + d[4 + j] * fi) * w;
                 else c[j] += madd(d[4 + j], fi, v[4 + j]);
             }
         }
