@@ -361,17 +361,21 @@ def main(argv=None):
     p.add_argument("scenes", nargs="*", default=list(SCENES))
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--threads", default="1,2", help="rasterizer thread counts to run (default 1,2)")
+    p.add_argument("--rounds", type=int, default=3,
+                   help="times each scene runs per thread count, the counts alternating (default 3)")
     p.add_argument("--report", action="store_true",
                    help="also write bench/REPORT.md and bench/report.png from this run")
     args = p.parse_args(argv)
     lines = []
-    # thread counts back to back per scene, so a burst of load on the shared machine hits
-    # both sides of a ratio alike
+    # thread counts alternating per scene, round after round, so a burst of load on the shared
+    # machine hits both sides of a ratio alike; the report takes medians over the rounds
     for name in args.scenes:
-        for t in [int(x) for x in args.threads.split(",")]:
-            for line in run_scenes([name], args.repeats, t):
-                print(json.dumps(line), flush=True)
-                lines.append(line)
+        for r in range(args.rounds):
+            for t in [int(x) for x in args.threads.split(",")]:
+                for line in run_scenes([name], args.repeats, t):
+                    line["round"] = r
+                    print(json.dumps(line), flush=True)
+                    lines.append(line)
     if args.report:
         import speed_error
         from report import write_report

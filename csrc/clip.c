@@ -244,8 +244,8 @@ uint32_t filter_triangles(struct context *ctx, const struct d3d9emu_draw *draw, 
         o->r0 = kept == 2 ? INT32_MIN : r0;
         o->r1 = kept == 2 ? INT32_MAX : r1;
         const int b0 = (r0 - ctx->d.ry0) >> shift, b1 = (r1 - ctx->d.ry0) >> shift;
-        if (b0 == b1) {
-            cost[b0] += c;
+        if (b1 - b0 < 4) {
+            cost[(b0 + b1) >> 1] += c;        /* small: its middle bin (no division) */
         } else {
             const uint64_t per = c / (uint64_t)(b1 - b0 + 1) + 1;
             for (int b = b0; b <= b1; b++) cost[b] += per;

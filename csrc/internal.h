@@ -49,13 +49,14 @@
  * to the subpixel grid (snap_vertex) when on_screen, done once per vertex rather than once
  * per triangle that uses it. */
 struct pvert {
-    double clip[4];
-    double sx, sy;
+    /* what culling and setup read first, together in the record's first 32 bytes */
     int64_t X, Y;
-    float sz, rhw;
-    float psize;
     uint32_t code;
     int on_screen;
+    float sz, rhw;
+    double sx, sy;
+    double clip[4];
+    float psize;
 };
 
 /* Inputs decoded from the streams, one float4 per vertex and input. */
