@@ -382,9 +382,10 @@ static double screen_area(const struct context *ctx, uint32_t n)
 }
 
 /* Whether the threads of this shared draw transform separate vertex ranges: for triangle
- * lists and strips, when the two halves' triangles use vertex ranges that overlap little
- * (meshes whose index order follows their vertex order: grids, D3DX shapes; non-indexed
- * draws always), and the worker's scratch can be had. */
+ * lists and strips, when the two halves' triangles use vertex ranges that overlap by at
+ * most an eighth of the vertices (meshes whose index order follows their vertex order: grids,
+ * D3DX shapes, whose halves share one or two rings, 4-10 % of a 20x20 sphere's vertices;
+ * non-indexed draws always), and the worker's scratch can be had. */
 static void choose_private_vertices(struct context *ctx, const struct thread_job *job)
 {
     const struct d3d9emu_draw *draw = job->draw;
@@ -400,7 +401,7 @@ static void choose_private_vertices(struct context *ctx, const struct thread_job
         triangle_vertices(draw, job->first, mid, count, &ctx->vrange[1][0], &ctx->vrange[1][1]);
         const uint64_t both = (uint64_t)(ctx->vrange[0][1] - ctx->vrange[0][0]) +
                               (ctx->vrange[1][1] - ctx->vrange[1][0]);
-        if (both > (uint64_t)job->n + job->n / 16) return;
+        if (both > (uint64_t)job->n + job->n / 8) return;
     }
     ctx->private_vertices = reserve_scratch(&ctx->worker_vs, job->n);
 }
