@@ -514,7 +514,8 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     HRESULT hr = begin_draw(ctx, &d, &first, &n);
     if (hr != D3D_OK) return hr;
     derive_state(ctx, d.decl);
-    ctx->d.nv = 8;                 /* always report the specular colour */
+    ctx->d.nv = 8;                 /* always report the specular colour, apart */
+    ctx->d.fold_specular = 0;
     ctx->d.phong = 0;              /* the lit colours, even when drawing would light per pixel */
     fetch_inputs(ctx, &d, first, 0, n);
     process_vertices(ctx, d.decl, 0, n);

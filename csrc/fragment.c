@@ -169,12 +169,12 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
     const struct frag_state *fs = &ctx->d.fs;
     const struct d3d9emu_target *tg = &ctx->state.target;
     const int ztest = fs->ztest, zwrite = fs->zwrite, zfunc = fs->zfunc, dclass = fs->dclass;
-    const int phong = ctx->d.phong, flat = fs->flat, spec = fs->specular && !phong;
+    const int phong = ctx->d.phong, flat = fs->flat;
     const int persp = t->persp;
     uint32_t *crow = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch);
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     const double scale = fs->zscale;
-    const int nc = phong ? ctx->d.nv : (spec ? 8 : 4);
+    const int nc = phong ? ctx->d.nv : 4;
     struct row r;
     row_setup(t, xl, nc, &r);
 
@@ -224,33 +224,17 @@ static void span_generic(struct context *ctx, const struct tri *t, int y, int xl
                 phong_pixel(&ctx->d, p, o);
                 c[0][i] = o[0]; c[1][i] = o[1]; c[2][i] = o[2]; c[3][i] = o[3];
             }
+        } else if (flat) {
+            for (int j = 0; j < 4; j++)
+                for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
+        } else if (persp) {
+            float w[BATCH];
+            for (int i = 0; i < n; i++) w[i] = 1.0f / (r.iw + r.diw * (float)(off + i));
+            for (int j = 0; j < 4; j++)
+                for (int i = 0; i < n; i++) c[j][i] = (r.v[j] + r.dv[j] * (float)(off + i)) * w[i];
         } else {
-            float sp[3][BATCH];
-            if (flat) {
-                for (int j = 0; j < 4; j++)
-                    for (int i = 0; i < n; i++) c[j][i] = t->flat[j];
-                if (spec)
-                    for (int j = 0; j < 3; j++)
-                        for (int i = 0; i < n; i++) sp[j][i] = t->flat[4 + j];
-            } else if (persp) {
-                float w[BATCH];
-                for (int i = 0; i < n; i++) w[i] = 1.0f / (r.iw + r.diw * (float)(off + i));
-                for (int j = 0; j < 4; j++)
-                    for (int i = 0; i < n; i++) c[j][i] = (r.v[j] + r.dv[j] * (float)(off + i)) * w[i];
-                if (spec)
-                    for (int j = 0; j < 3; j++)
-                        for (int i = 0; i < n; i++)
-                            sp[j][i] = (r.v[4 + j] + r.dv[4 + j] * (float)(off + i)) * w[i];
-            } else {
-                for (int j = 0; j < 4; j++)
-                    for (int i = 0; i < n; i++) c[j][i] = madd(r.dv[j], (float)(off + i), r.v[j]);
-                if (spec)
-                    for (int j = 0; j < 3; j++)
-                        for (int i = 0; i < n; i++) sp[j][i] = madd(r.dv[4 + j], (float)(off + i), r.v[4 + j]);
-            }
-            if (spec)
-                for (int j = 0; j < 3; j++)
-                    for (int i = 0; i < n; i++) c[j][i] += sp[j][i];
+            for (int j = 0; j < 4; j++)
+                for (int i = 0; i < n; i++) c[j][i] = madd(r.dv[j], (float)(off + i), r.v[j]);
         }
 
         if (fs->alphatest) {
@@ -344,7 +328,7 @@ static ALWAYS_INLINE __m512i pack_pixels16(__m512i b, __m512i g, __m512i r, __m5
  * the row r (x = col0 + k), for the lanes in live. */
 static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint32_t *cp, uint32_t *dp,
                                   int k0, __mmask16 live, uint32_t amask, const int ztest,
-                                  const int zfunc, const int flat, const int spec, const int persp)
+                                  const int zfunc, const int flat, const int persp)
 {
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __mmask16 pass = live;
@@ -386,15 +370,6 @@ static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint
         else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w);
         else c[j] = _mm512_fmadd_ps(d, fi, v);
     }
-    if (spec) {
-        for (int j = 0; j < 3; j++) {
-            const __m512 v = _mm512_set1_ps(r->v[4 + j]), d = _mm512_set1_ps(r->dv[4 + j]);
-            __m512 sj = flat ? _mm512_set1_ps(t->flat[4 + j])
-                      : persp ? _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w)
-                              : _mm512_fmadd_ps(d, fi, v);
-            c[j] = _mm512_add_ps(c[j], sj);
-        }
-    }
     __m512i px = pack_pixels16(to_byte16_unclamped(c[2]), to_byte16_unclamped(c[1]),
                                to_byte16_unclamped(c[0]), to_byte16_unclamped(c[3]));
     px = _mm512_or_si512(px, _mm512_set1_epi32((int)amask));
@@ -406,12 +381,11 @@ static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint
 
 static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri *t, uint32_t *cp,
                                            uint32_t *dp, int n, uint32_t amask, const int ztest,
-                                           const int zfunc, const int flat, const int spec,
-                                           const int persp)
+                                           const int zfunc, const int flat, const int persp)
 {
     for (int i = 0; i < n; i += 16) {
         const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
-        shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, spec, persp);
+        shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, persp);
     }
 }
 
@@ -421,7 +395,7 @@ static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri
  * E - bias >= 0 with bias 0 on top-left edges and 1 elsewhere, exactly as setup.c's walk. */
 static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *t, const int64_t X[3],
                                          const int64_t Y[3], int row0, int row1, const int ztest,
-                                         const int zfunc, const int flat, const int spec)
+                                         const int zfunc, const int flat)
 {
     const struct d3d9emu_target *tg = &ctx->state.target;
     const int col0 = t->col0, width = ctx->d.rx1 - col0;
@@ -447,31 +421,27 @@ static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *
                          _mm512_cmpge_epi32_mask(e[2], _mm512_setzero_si512());
         if (live && owns_row(ctx, y)) {
             struct row r;
-            row_setup(&walk, col0, spec ? 8 : 4, &r);
+            row_setup(&walk, col0, 4, &r);
             uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + col0;
             uint32_t *dp = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + col0 : NULL;
             ctx->stats.fast_spans++;
             ctx->stats.fragments += (uint64_t)__builtin_popcount(live);
-            if (persp) shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, spec, 1);
-            else shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, spec, 0);
+            if (persp) shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, 1);
+            else shade16(&r, &walk, cp, dp, 0, live, amask, ztest, zfunc, flat, 0);
         }
         for (int k = 0; k < 3; k++) e[k] = _mm512_add_epi32(e[k], ex[k]);
         walk.rz += walk.dzdy;
         walk.Z += walk.dZy;
         walk.riw += walk.diwdy;
-        for (int j = 0; j < (spec ? 8 : 4); j++) walk.rv[j] += walk.dady[j];
+        for (int j = 0; j < 4; j++) walk.rv[j] += walk.dady[j];
     }
 }
 #endif
 
-/* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
- * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants.
- * One fused loop. */
 /* The fused loop in plain C: the portable twin of fast_loop_avx512, pixel by pixel. */
 static ALWAYS_INLINE void fast_loop_scalar(const struct row *r, const struct tri *t, uint32_t *cp,
                                            uint32_t *dp, int n, uint32_t amask, const int ztest,
-                                           const int zfunc, const int flat, const int spec,
-                                           const int persp)
+                                           const int zfunc, const int flat, const int persp)
 {
     const int64_t dZ = r->dZ, zmax = r->zmax;
     const float *v = r->v, *d = r->dv, *f = t->flat;
@@ -490,13 +460,6 @@ static ALWAYS_INLINE void fast_loop_scalar(const struct row *r, const struct tri
             else if (persp) c[j] = (v[j] + d[j] * fi) * w;
             else c[j] = madd(d[j], fi, v[j]);
         }
-        if (spec) {
-            for (int j = 0; j < 3; j++) {
-                if (flat) c[j] += f[4 + j];
-                else if (persp) c[j] += (v[4 + j] + d[4 + j] * fi) * w;
-                else c[j] += madd(d[4 + j], fi, v[4 + j]);
-            }
-        }
         const uint32_t px = (to_byte(c[3]) << 24) | (to_byte(c[0]) << 16) | (to_byte(c[1]) << 8) |
                             to_byte(c[2]) | amask;
         cp[i] = pass ? px : cp[i];
@@ -505,13 +468,13 @@ static ALWAYS_INLINE void fast_loop_scalar(const struct row *r, const struct tri
 }
 
 /* Fast span: no depth, or D24 depth test and write; no alpha test, no blend, all channels
- * written, colour from the varyings; ztest, zfunc, flat and spec are compile-time constants. */
+ * written, colour from the varyings; ztest, zfunc and flat are compile-time constants. */
 static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, int y, int xl, int xr,
-                                    const int ztest, const int zfunc, const int flat, const int spec)
+                                    const int ztest, const int zfunc, const int flat)
 {
     const struct d3d9emu_target *tg = &ctx->state.target;
     struct row r;
-    row_setup(t, xl, spec ? 8 : 4, &r);
+    row_setup(t, xl, 4, &r);
     if (ztest && !r.zint) {         /* a degenerate sliver: the generic loop's double depth */
         span_generic(ctx, t, y, xl, xr);
         return;
@@ -525,50 +488,47 @@ static ALWAYS_INLINE void span_fast(struct context *ctx, const struct tri *t, in
     const int persp = t->persp && !flat;
 #if HAVE_AVX512
     if (!(ctx->state.options & D3D9EMU_OPT_NO_SIMD)) {
-        if (persp) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
-        else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
+        if (persp) fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, 1);
+        else fast_loop_avx512(&r, t, cp, dp, n, amask, ztest, zfunc, flat, 0);
         return;
     }
 #endif
-    if (persp) fast_loop_scalar(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 1);
-    else fast_loop_scalar(&r, t, cp, dp, n, amask, ztest, zfunc, flat, spec, 0);
+    if (persp) fast_loop_scalar(&r, t, cp, dp, n, amask, ztest, zfunc, flat, 1);
+    else fast_loop_scalar(&r, t, cp, dp, n, amask, ztest, zfunc, flat, 0);
 }
 
 
-/* The fast spans and small-triangle rasterizers: [ztest ? zfunc : 0][flat][spec]. */
+/* The fast spans and small-triangle rasterizers: [ztest ? zfunc : 0][flat]. */
 #if HAVE_AVX512
-#define SMALL_TRI(zt, zf, fl, sp)                                                                 \
-    static void small_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t,          \
-                                               const int64_t X[3], const int64_t Y[3], int r0, int r1) \
+#define SMALL_TRI(zt, zf, fl)                                                                     \
+    static void small_##zt##_##zf##_##fl(struct context *ctx, const struct tri *t, const int64_t X[3], \
+                                         const int64_t Y[3], int r0, int r1)                     \
     {                                                                                            \
-        small_tri_impl(ctx, t, X, Y, r0, r1, zt, zf, fl, sp);                                    \
+        small_tri_impl(ctx, t, X, Y, r0, r1, zt, zf, fl);                                        \
     }
 #define SMALL_PTR(name) name
 #else
-#define SMALL_TRI(zt, zf, fl, sp)
+#define SMALL_TRI(zt, zf, fl)
 #define SMALL_PTR(name) NULL
 #endif
-#define FAST_SPAN(zt, zf, fl, sp)                                                            \
-    static void span_fast_##zt##_##zf##_##fl##_##sp(struct context *ctx, const struct tri *t, \
-                                                   int y, int xl, int xr)                   \
-    {                                                                                       \
-        span_fast(ctx, t, y, xl, xr, zt, zf, fl, sp);                                       \
-    }                                                                                       \
-    SMALL_TRI(zt, zf, fl, sp)
-#define FAST_SPANS(zt, zf) FAST_SPAN(zt, zf, 0, 0) FAST_SPAN(zt, zf, 0, 1) \
-                           FAST_SPAN(zt, zf, 1, 0) FAST_SPAN(zt, zf, 1, 1)
+#define FAST_SPAN(zt, zf, fl)                                                                   \
+    static void span_fast_##zt##_##zf##_##fl(struct context *ctx, const struct tri *t, int y,    \
+                                             int xl, int xr)                                     \
+    {                                                                                            \
+        span_fast(ctx, t, y, xl, xr, zt, zf, fl);                                                \
+    }                                                                                            \
+    SMALL_TRI(zt, zf, fl)
+#define FAST_SPANS(zt, zf) FAST_SPAN(zt, zf, 0) FAST_SPAN(zt, zf, 1)
 FAST_SPANS(0, 0)
 FAST_SPANS(1, 1) FAST_SPANS(1, 2) FAST_SPANS(1, 3) FAST_SPANS(1, 4)
 FAST_SPANS(1, 5) FAST_SPANS(1, 6) FAST_SPANS(1, 7) FAST_SPANS(1, 8)
-#define FAST_ROW(zt, zf) {{span_fast_##zt##_##zf##_0_0, span_fast_##zt##_##zf##_0_1}, \
-                          {span_fast_##zt##_##zf##_1_0, span_fast_##zt##_##zf##_1_1}}
-static const span_fn fast_spans[9][2][2] = {
+#define FAST_ROW(zt, zf) {span_fast_##zt##_##zf##_0, span_fast_##zt##_##zf##_1}
+static const span_fn fast_spans[9][2] = {
     FAST_ROW(0, 0), FAST_ROW(1, 1), FAST_ROW(1, 2), FAST_ROW(1, 3), FAST_ROW(1, 4),
     FAST_ROW(1, 5), FAST_ROW(1, 6), FAST_ROW(1, 7), FAST_ROW(1, 8),
 };
-#define SMALL_ROW(zt, zf) {{SMALL_PTR(small_##zt##_##zf##_0_0), SMALL_PTR(small_##zt##_##zf##_0_1)}, \
-                           {SMALL_PTR(small_##zt##_##zf##_1_0), SMALL_PTR(small_##zt##_##zf##_1_1)}}
-static const small_fn small_tris[9][2][2] = {
+#define SMALL_ROW(zt, zf) {SMALL_PTR(small_##zt##_##zf##_0), SMALL_PTR(small_##zt##_##zf##_1)}
+static const small_fn small_tris[9][2] = {
     SMALL_ROW(0, 0), SMALL_ROW(1, 1), SMALL_ROW(1, 2), SMALL_ROW(1, 3), SMALL_ROW(1, 4),
     SMALL_ROW(1, 5), SMALL_ROW(1, 6), SMALL_ROW(1, 7), SMALL_ROW(1, 8),
 };
@@ -587,8 +547,8 @@ span_fn choose_span(struct context *ctx)
             return span_generic;
         z = fs->zfunc;
     }
-    ctx->small = ctx->state.options & D3D9EMU_OPT_NO_SIMD ? NULL : small_tris[z][fs->flat != 0][fs->specular != 0];
-    return fast_spans[z][fs->flat != 0][fs->specular != 0];
+    ctx->small = ctx->state.options & D3D9EMU_OPT_NO_SIMD ? NULL : small_tris[z][fs->flat != 0];
+    return fast_spans[z][fs->flat != 0];
 }
 
 /* One fragment with its final varyings (lines and points): the same stages and arithmetic. */
@@ -617,10 +577,7 @@ void fragment_single(struct context *ctx, int x, int y, double z, const float *v
         if (!pass) return;
     }
     float c[4] = {var[0], var[1], var[2], var[3]};
-    if (ctx->d.phong)
-        phong_pixel(&ctx->d, var, c);
-    else if (fs->specular)
-        for (int j = 0; j < 3; j++) c[j] += var[4 + j];
+    if (ctx->d.phong) phong_pixel(&ctx->d, var, c);
     if (fs->alphatest && !alpha_passes(fs, c[3])) return;
     if (fs->zwrite) {
         if (fs->dclass == DEPTH_16) ((uint16_t *)drow)[x] = (uint16_t)zq;

@@ -131,6 +131,9 @@ struct derived {
     int nv;                      /* varyings per vertex */
     int lit;
     int phong;                   /* per-pixel lighting (D3DSHADE_PHONG with lighting on) */
+    /* SPECULARENABLE without Phong: the vertex stage adds the specular rgb to the diffuse
+     * (vertex.c), so the rasterizer interpolates 4 varyings, not 8 */
+    int fold_specular;
     int phong_c0, phong_c1;
     struct lighting lighting;
     int cull;                    /* D3DCULL_* */

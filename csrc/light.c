@@ -328,8 +328,10 @@ static void light_block16(const struct derived *d, const struct d3d9emu_vdecl *d
     for (int j = 0; j < 3; j++) {
         const __m512 ce = source16(L, MAT_EMISSIVE, j, c0, c1, live), ca = source16(L, MAT_AMBIENT, j, c0, c1, live),
                      cd = source16(L, MAT_DIFFUSE, j, c0, c1, live);
-        const __m512 out = sat16(add16(add16(ce, mul16(ca, add16(bc16(L->ga[j]), finite16(acc_a[j])))),
-                                       mul16(cd, finite16(acc_d[j]))));
+        __m512 out = sat16(add16(add16(ce, mul16(ca, add16(bc16(L->ga[j]), finite16(acc_a[j])))),
+                                 mul16(cd, finite16(acc_d[j]))));
+        if (d->fold_specular)
+            out = add16(out, sat16(mul16(source16(L, MAT_SPECULAR, j, c0, c1, live), finite16(acc_s[j]))));
         _mm512_mask_i32scatter_ps(o + j, live, idx, out, 4);
     }
     _mm512_mask_i32scatter_ps(o + 3, live, idx, sat16(source16(L, MAT_DIFFUSE, 3, c0, c1, live)), 4);
@@ -360,8 +362,12 @@ void light_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, const
         camera_space(d, in->pos[i], L->has_normal ? in->normal[i] : NULL, V, N);
         if (L->normalize) normalize3(N);
         float *o = vary + (size_t)i * nv;
+        float s[4];
         light_point_impl(L, V, N, decl->color[0] >= 0 ? in->color0[i] : NULL,
-                         decl->color[1] >= 0 ? in->color1[i] : NULL, o, nv > 4 ? o + 4 : NULL);
+                         decl->color[1] >= 0 ? in->color1[i] : NULL, o,
+                         nv > 4 ? o + 4 : d->fold_specular ? s : NULL);
+        if (d->fold_specular)
+            for (int j = 0; j < 3; j++) o[j] += s[j];
     }
 }
 

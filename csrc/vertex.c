@@ -2,7 +2,13 @@
  *
  * Consumes: fetched inputs (fetch.c) and the device state. Produces: one struct pvert per
  * vertex (clip-space position in double, screen position where the vertex is inside the clip
- * volume) and its varyings: diffuse rgba, then specular rgba when SPECULARENABLE is on.
+ * volume) and its varyings: diffuse rgba - with SPECULARENABLE, diffuse + specular rgb and
+ * diffuse alpha. D3D9 adds the specular rgb to the interpolated colour after texturing (spec
+ * digest §2.8); with no texture stage to come between, and interpolation linear (flat shading
+ * takes both from one vertex, clipping cuts edges linearly), the sum may as well be formed per
+ * vertex: half the varyings to set up and interpolate. (The specular alpha only carries the
+ * fog factor, and fog is not emulated.) ProcessVertices, which reports both colours, keeps
+ * them apart in 8 varyings.
  * Positions are transformed in double by the premultiplied World x View x Projection so the
  * reference device, which repeats these operations in float64, snaps to the same sub-pixel.
  */
@@ -181,10 +187,11 @@ void derive_state(struct context *ctx, const struct d3d9emu_vdecl *decl)
     }
 
     d->lit = s->rs[D3DRS_LIGHTING] != 0 && !decl->pretransformed;
-    d->nv = d->fs.specular ? 8 : 4;
     /* D3DSHADE_PHONG lights per pixel (a d3d9emu extension; D3D9 drivers treat it as
      * Gouraud, spec §2.3, which is what it does here when lighting is off). */
     d->phong = d->lit && s->rs[D3DRS_SHADEMODE] == D3DSHADE_PHONG;
+    d->fold_specular = d->fs.specular && !d->phong;
+    d->nv = 4;
     d->phong_c0 = d->phong_c1 = -1;
     if (view || lights || rs || decl != ctx->last_decl) ctx->lighting_fresh = 0;
     if (d->lit && !ctx->lighting_fresh) {
@@ -275,10 +282,13 @@ void process_vertices(struct context *ctx, const struct d3d9emu_vdecl *decl, uin
         return;
     }
     /* Lighting off or pre-transformed: the vertex colours, else white and black (§3.6). */
+    const int fold = d->fold_specular && decl->color[1] >= 0;
     for (uint32_t i = 0; i < n; i++) {
         float *o = vary + (size_t)i * nv;
         if (decl->color[0] >= 0) memcpy(o, in->color0[i], 16);
         else o[0] = o[1] = o[2] = o[3] = 1.0f;
+        if (fold)
+            for (int j = 0; j < 3; j++) o[j] += in->color1[i][j];
         if (nv > 4) {
             if (decl->color[1] >= 0) memcpy(o + 4, in->color1[i], 16);
             else o[4] = o[5] = o[6] = o[7] = 0.0f;

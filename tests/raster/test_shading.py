@@ -110,3 +110,42 @@ def test_missing_vertex_colour_is_white_when_unlit(device):
     v = np.array([(0, 0, 0.5, 1), (64, 0, 0.5, 1), (0, 64, 0.5, 1)], np.float32)
     device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, v, 16)
     assert tuple(frame(device)[5, 5]) == (255, 255, 255, 255)
+
+
+SPEC_DTYPE = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rhw", "<f4"), ("diffuse", "<u4"),
+                       ("specular", "<u4")])
+
+
+@pytest.mark.parametrize("shade", [D3DSHADE_GOURAUD, D3DSHADE_FLAT])
+def test_specular_adds_to_diffuse_in_every_primitive(shade):
+    """SPECULARENABLE adds the specular rgb to the diffuse colour (alpha from the diffuse),
+    clamped when written: for triangles (one crossing the near plane, so clipped), lines and
+    points, Gouraud and flat, each in one colour pair so the expected pixels are exact."""
+    dev = make_device(64, 64)
+    clear(dev)
+    dev.SetRenderState(D3DRS_SPECULARENABLE, TRUE)
+    dev.SetRenderState(D3DRS_SHADEMODE, shade)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    dev.SetRenderState(D3DRS_ZENABLE, FALSE)
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE | D3DFVF_SPECULAR)
+    pairs = [(0x80204060, 0x00103050), (0xFFC0A080, 0xFF808080), (0x40000000, 0xFFFFFFFF)]
+    shapes = [(D3DPT_TRIANGLELIST, [(2, 2, 0.5), (30, 2, 0.5), (2, 30, 0.5)]),
+              (D3DPT_TRIANGLELIST, [(34, 2, -0.5), (62, 2, 0.5), (62, 30, 0.5)]),   # clipped at z = 0
+              (D3DPT_LINELIST, [(2, 40, 0.5), (60, 40, 0.5)])]
+    for (prim, pts), (dif, spc) in zip(shapes, pairs):
+        v = np.zeros(len(pts), SPEC_DTYPE)
+        v["x"], v["y"], v["z"] = zip(*pts)
+        v["rhw"], v["diffuse"], v["specular"] = 1.0, dif, spc
+        dev.DrawPrimitiveUP(prim, len(pts) // (3 if prim == D3DPT_TRIANGLELIST else 2), v, SPEC_DTYPE.itemsize)
+    p = np.zeros(1, SPEC_DTYPE)
+    p["x"], p["y"], p["z"], p["rhw"], p["diffuse"], p["specular"] = 10, 50, 0.5, 1.0, pairs[0][0], pairs[2][1]
+    dev.DrawPrimitiveUP(D3DPT_POINTLIST, 1, p, SPEC_DTYPE.itemsize)
+    img = dev.GetBackBuffer(0, 0, 0).pixels()
+
+    def expect(dif, spc):
+        rgb = [min(((dif >> s) & 255) + ((spc >> s) & 255), 255) for s in (16, 8, 0)]
+        return (dif & 0xFF000000) | (rgb[0] << 16) | (rgb[1] << 8) | rgb[2]
+    assert img[10, 8] == expect(*pairs[0])                  # inside the first triangle
+    assert img[10, 56] == expect(*pairs[1])                 # inside the clipped one's kept part
+    assert img[40, 30] == expect(*pairs[2])                 # on the line
+    assert img[50, 10] == expect(pairs[0][0], pairs[2][1])  # the point
