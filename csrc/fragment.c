@@ -324,59 +324,112 @@ static ALWAYS_INLINE __m512i pack_pixels16(__m512i b, __m512i g, __m512i r, __m5
     return _mm512_shuffle_epi8(bytes, order);
 }
 
+/* The quantised depth of 16 lanes: lanes 0-7 at walk offsets 0-7 from the 64-bit fixed-point
+ * value base0, lanes 8-15 at offsets 0-7 from base1, (base + dZ l) >> Z_FRAC clamped to
+ * [0, zmax] - exact integers, so any grouping of pixels into lanes gives the same depths. */
+static ALWAYS_INLINE __m512i depth_lanes(int64_t base0, int64_t base1, int64_t dZ, int64_t zmax)
+{
+    const int64_t h0 = base0 >> Z_FRAC, h1 = base1 >> Z_FRAC, m = (1ll << Z_FRAC) - 1;
+    if (dZ > -(1ll << 26) && dZ < (1ll << 26) && h0 > -(1ll << 30) && h0 < (1ll << 30) &&
+        h1 > -(1ll << 30) && h1 < (1ll << 30) && zmax < (1ll << 30)) {
+        /* in 32-bit lanes: (base + dZ l) >> 24 = h + ((lo + dZ l) >> 24), exact while
+         * 7 |dZ| + 2^24 < 2^31 - the usual case, depth changing slowly */
+        const __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+        const __m512i lo = _mm512_inserti32x8(_mm512_set1_epi32((int32_t)(base0 & m)),
+                                              _mm256_set1_epi32((int32_t)(base1 & m)), 1);
+        const __m512i hi = _mm512_inserti32x8(_mm512_set1_epi32((int32_t)h0), _mm256_set1_epi32((int32_t)h1), 1);
+        const __m512i t = _mm512_add_epi32(lo, _mm512_mullo_epi32(idx, _mm512_set1_epi32((int32_t)dZ)));
+        const __m512i z = _mm512_max_epi32(_mm512_add_epi32(_mm512_srai_epi32(t, Z_FRAC), hi), _mm512_setzero_si512());
+        return _mm512_min_epi32(z, _mm512_set1_epi32((int32_t)zmax));
+    }
+    const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m512i dz = _mm512_mullo_epi64(lane64, _mm512_set1_epi64(dZ)), top = _mm512_set1_epi64(zmax);
+    const __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(base0), dz);
+    const __m512i zhi = _mm512_add_epi64(_mm512_set1_epi64(base1), dz);
+    const __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), top);
+    const __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), top);
+    return _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
+}
+
+/* Sixteen pixels' colours from the varyings: v the anchor values of each lane's row, fi each
+ * lane's walk index, iw its row's 1/w anchor; the same operations as fast_loop_scalar's. */
+static ALWAYS_INLINE __m512i color_lanes(const struct row *r, const struct tri *t, const __m512 v[4], __m512 fi,
+                                         __m512 iw, uint32_t amask, const int flat, const int persp)
+{
+    __m512 w = _mm512_set1_ps(1.0f);
+    if (persp && !flat)
+        w = _mm512_div_ps(w, _mm512_add_ps(iw, _mm512_mul_ps(_mm512_set1_ps(r->diw), fi)));
+    __m512 c[4];
+    for (int j = 0; j < 4; j++) {
+        const __m512 d = _mm512_set1_ps(r->dv[j]);
+        if (flat) c[j] = _mm512_set1_ps(t->flat[j]);
+        else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v[j], _mm512_mul_ps(d, fi)), w);
+        else c[j] = _mm512_fmadd_ps(d, fi, v[j]);
+    }
+    const __m512i px = pack_pixels16(to_byte16_unclamped(c[2]), to_byte16_unclamped(c[1]),
+                                     to_byte16_unclamped(c[0]), to_byte16_unclamped(c[3]));
+    return _mm512_or_si512(px, _mm512_set1_epi32((int)amask));
+}
+
+/* The depth written back: the new value in bits 31..8, the stencil bits kept. */
+static ALWAYS_INLINE __m512i depth_word(__m512i zq, __m512i old)
+{
+    return _mm512_or_si512(_mm512_slli_epi32(zq, 8), _mm512_and_si512(old, _mm512_set1_epi32(0xff)));
+}
+
 /* The shading of one block of 16 horizontally adjacent pixels, walk index k0 .. k0 + 15 of
  * the row r (x = col0 + k), for the lanes in live. */
 static ALWAYS_INLINE void shade16(const struct row *r, const struct tri *t, uint32_t *cp, uint32_t *dp,
                                   int k0, __mmask16 live, uint32_t amask, const int ztest,
                                   const int zfunc, const int flat, const int persp)
 {
-    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __mmask16 pass = live;
     __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
     if (ztest) {
         const int64_t zb = r->Zr + r->dZ * (int64_t)k0;
-        const int64_t hb = zb >> Z_FRAC, lb = zb & ((1ll << Z_FRAC) - 1);
-        if (r->dZ > -(1ll << 26) && r->dZ < (1ll << 26) && hb > -(1ll << 30) && hb < (1ll << 30) &&
-            r->zmax < (1ll << 30)) {
-            /* The same integers in 32-bit lanes: (zb + dZ l) >> 24 = hb + ((lb + dZ l) >> 24),
-             * exact while 15 |dZ| + 2^24 < 2^31 - the usual case, depth changing slowly. */
-            const __m512i t = _mm512_add_epi32(_mm512_set1_epi32((int32_t)lb),
-                                               _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)r->dZ)));
-            __m512i z = _mm512_add_epi32(_mm512_srai_epi32(t, Z_FRAC), _mm512_set1_epi32((int32_t)hb));
-            z = _mm512_max_epi32(z, _mm512_setzero_si512());
-            zq = _mm512_min_epi32(z, _mm512_set1_epi32((int32_t)r->zmax));
-        } else {
-            const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
-            const __m512i dz = _mm512_set1_epi64(r->dZ), zmax = _mm512_set1_epi64(r->zmax);
-            const __m512i zlo = _mm512_add_epi64(_mm512_set1_epi64(zb), _mm512_mullo_epi64(lane64, dz));
-            const __m512i zhi = _mm512_add_epi64(zlo, _mm512_set1_epi64(r->dZ * 8));
-            __m512i a = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zlo, Z_FRAC), _mm512_setzero_si512()), zmax);
-            __m512i b = _mm512_min_epi64(_mm512_max_epi64(_mm512_srai_epi64(zhi, Z_FRAC), _mm512_setzero_si512()), zmax);
-            zq = _mm512_inserti64x4(_mm512_castsi256_si512(_mm512_cvtepi64_epi32(a)), _mm512_cvtepi64_epi32(b), 1);
-        }
+        zq = depth_lanes(zb, zb + 8 * r->dZ, r->dZ, r->zmax);
         old = _mm512_maskz_loadu_epi32(live, dp);
         pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
     }
     if (!pass) return;
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(k0)));
-    const __m512 one = _mm512_set1_ps(1.0f);
-    __m512 w = one;
-    if (persp && !flat)
-        w = _mm512_div_ps(one, _mm512_add_ps(_mm512_set1_ps(r->iw), _mm512_mul_ps(_mm512_set1_ps(r->diw), fi)));
-    __m512 c[4];
-    for (int j = 0; j < 4; j++) {
-        const __m512 v = _mm512_set1_ps(flat ? t->flat[j] : r->v[j]), d = _mm512_set1_ps(r->dv[j]);
-        if (flat) c[j] = v;
-        else if (persp) c[j] = _mm512_mul_ps(_mm512_add_ps(v, _mm512_mul_ps(d, fi)), w);
-        else c[j] = _mm512_fmadd_ps(d, fi, v);
+    const __m512 v[4] = {_mm512_set1_ps(r->v[0]), _mm512_set1_ps(r->v[1]), _mm512_set1_ps(r->v[2]),
+                         _mm512_set1_ps(r->v[3])};
+    _mm512_mask_storeu_epi32(cp, pass, color_lanes(r, t, v, fi, _mm512_set1_ps(r->iw), amask, flat, persp));
+    if (ztest) _mm512_mask_storeu_epi32(dp, pass, depth_word(zq, old));
+}
+
+/* Two rows of at most 8 pixels in one block: lanes 0-7 the first 8 pixels (walk index 0-7)
+ * of row a, lanes 8-15 those of row b, each lane computed exactly as shade16 computes that
+ * pixel (the small-triangle walk starts every row at index 0). */
+static ALWAYS_INLINE void shade2x8(const struct row *ra, const struct row *rb, const struct tri *t,
+                                   uint32_t *cpa, uint32_t *cpb, uint32_t *dpa, uint32_t *dpb,
+                                   __mmask16 live, uint32_t amask, const int ztest, const int zfunc,
+                                   const int flat, const int persp)
+{
+    const __mmask8 la = (__mmask8)live, lb = (__mmask8)(live >> 8);
+    __mmask16 pass = live;
+    __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
+    if (ztest) {
+        zq = depth_lanes(ra->Zr, rb->Zr, ra->dZ, ra->zmax);
+        old = _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_maskz_loadu_epi32(la, dpa)),
+                                 _mm256_maskz_loadu_epi32(lb, dpb), 1);
+        pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
     }
-    __m512i px = pack_pixels16(to_byte16_unclamped(c[2]), to_byte16_unclamped(c[1]),
-                               to_byte16_unclamped(c[0]), to_byte16_unclamped(c[3]));
-    px = _mm512_or_si512(px, _mm512_set1_epi32((int)amask));
-    _mm512_mask_storeu_epi32(cp, pass, px);
-    if (ztest)
-        _mm512_mask_storeu_epi32(dp, pass, _mm512_or_si512(_mm512_slli_epi32(zq, 8),
-                                                           _mm512_and_si512(old, _mm512_set1_epi32(0xff))));
+    if (!pass) return;
+    const __m512 fi = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+    __m512 v[4];
+    for (int j = 0; j < 4; j++) v[j] = _mm512_insertf32x8(_mm512_set1_ps(ra->v[j]), _mm256_set1_ps(rb->v[j]), 1);
+    const __m512 iw = _mm512_insertf32x8(_mm512_set1_ps(ra->iw), _mm256_set1_ps(rb->iw), 1);
+    const __m512i px = color_lanes(ra, t, v, fi, iw, amask, flat, persp);
+    _mm256_mask_storeu_epi32(cpa, (__mmask8)pass, _mm512_castsi512_si256(px));
+    _mm256_mask_storeu_epi32(cpb, (__mmask8)(pass >> 8), _mm512_extracti64x4_epi64(px, 1));
+    if (ztest) {
+        const __m512i dw = depth_word(zq, old);
+        _mm256_mask_storeu_epi32(dpa, (__mmask8)pass, _mm512_castsi512_si256(dw));
+        _mm256_mask_storeu_epi32(dpb, (__mmask8)(pass >> 8), _mm512_extracti64x4_epi64(dw, 1));
+    }
 }
 
 static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri *t, uint32_t *cp,
@@ -415,6 +468,50 @@ static ALWAYS_INLINE void small_tri_impl(struct context *ctx, const struct tri *
     const uint32_t amask = ctx->d.fs.dest_has_alpha ? 0u : 0xff000000u;
     const int persp = t->persp && !flat;
     struct tri walk = *t;     /* the row anchors advance as in setup.c's row loop */
+    const int64_t xmin = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
+    const int64_t xmax = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
+    if (xmax - xmin < 8 * SUBPIX) {
+        /* at most 8 pixel centres a row: two rows per block (lanes 8-15 one row down) */
+        const __mmask16 in2 = (__mmask16)((inside & 0xff) | (inside & 0xff) << 8);
+        const __m512i half = _mm512_setr_epi32(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1);
+        __m512i e2[3], ex2[3];
+        for (int k = 0; k < 3; k++) {
+            /* lanes 8-15: lanes 0-7 of the next row */
+            const __m512i e8 = _mm512_permutexvar_epi32(_mm512_and_si512(lane, _mm512_set1_epi32(7)), e[k]);
+            e2[k] = _mm512_add_epi32(e8, _mm512_mullo_epi32(half, ex[k]));
+            ex2[k] = _mm512_add_epi32(ex[k], ex[k]);
+        }
+        for (int y = row0; y <= row1; y += 2) {
+            __mmask16 live = in2 & _mm512_cmpge_epi32_mask(e2[0], _mm512_setzero_si512()) &
+                             _mm512_cmpge_epi32_mask(e2[1], _mm512_setzero_si512()) &
+                             _mm512_cmpge_epi32_mask(e2[2], _mm512_setzero_si512());
+            if (y == row1 || !owns_row(ctx, y + 1)) live &= 0xff;
+            if (!owns_row(ctx, y)) live &= 0xff00;
+            struct row ra, rb;
+            row_setup(&walk, col0, 4, &ra);
+            walk.rz += walk.dzdy;
+            walk.Z += walk.dZy;
+            walk.riw += walk.diwdy;
+            for (int j = 0; j < 4; j++) walk.rv[j] += walk.dady[j];
+            row_setup(&walk, col0, 4, &rb);
+            walk.rz += walk.dzdy;
+            walk.Z += walk.dZy;
+            walk.riw += walk.diwdy;
+            for (int j = 0; j < 4; j++) walk.rv[j] += walk.dady[j];
+            for (int k = 0; k < 3; k++) e2[k] = _mm512_add_epi32(e2[k], ex2[k]);
+            if (!live) continue;
+            const int yb = y + 1 < row1 ? y + 1 : row1;    /* row b's pointers stay in the surface */
+            uint32_t *cpa = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + col0;
+            uint32_t *cpb = (uint32_t *)(tg->color + (size_t)yb * tg->color_pitch) + col0;
+            uint32_t *dpa = ztest ? (uint32_t *)(tg->depth + (size_t)y * tg->depth_pitch) + col0 : NULL;
+            uint32_t *dpb = ztest ? (uint32_t *)(tg->depth + (size_t)yb * tg->depth_pitch) + col0 : NULL;
+            ctx->stats.fast_spans += (uint64_t)((live & 0xff) != 0) + (uint64_t)((live >> 8) != 0);
+            ctx->stats.fragments += (uint64_t)__builtin_popcount(live);
+            if (persp) shade2x8(&ra, &rb, &walk, cpa, cpb, dpa, dpb, live, amask, ztest, zfunc, flat, 1);
+            else shade2x8(&ra, &rb, &walk, cpa, cpb, dpa, dpb, live, amask, ztest, zfunc, flat, 0);
+        }
+        return;
+    }
     for (int y = row0; y <= row1; y++) {
         __mmask16 live = inside & _mm512_cmpge_epi32_mask(e[0], _mm512_setzero_si512()) &
                          _mm512_cmpge_epi32_mask(e[1], _mm512_setzero_si512()) &

@@ -48,6 +48,13 @@ def random_scene(dev, seed, zfunc, shade, spec, persp):
     slivers = v.copy()
     slivers["p"][1::3, :2] = slivers["p"][0::3, :2] + rng.uniform(-0.3, 0.3, (n, 2))
     dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, slivers, dt.itemsize)
+    # small triangles, boxes of 1-16 pixels: both small-triangle loops run (two rows a block
+    # up to 8 pixels wide, one row a block up to 16)
+    small = v.copy()
+    centre = np.repeat(rng.uniform([0, 0], [100, 80], (n, 2)), 3, axis=0)
+    extent = np.repeat(rng.uniform(0.5, 16, (n, 2)), 3, axis=0)
+    small["p"][:, :2] = centre + rng.uniform(-0.5, 0.5, (3 * n, 2)) * extent
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, small, dt.itemsize)
     return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy()
 
 
