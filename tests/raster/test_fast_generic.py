@@ -97,3 +97,70 @@ def test_samples_match_generic(name, monkeypatch):
     monkeypatch.setenv("D3D9EMU_FORCE_GENERIC", "1")
     generic = render_sample(name)
     assert np.array_equal(fast, generic)
+
+
+def transformed_scene(dev, seed):
+    """Untransformed vertices through a perspective camera: in front, behind, across the
+    near plane and the guard band, huge, tiny, infinite and NaN; 203 of them, so 8-vertex
+    blocks have a tail. Returns the vertex stage's positions and the frame."""
+    rng = np.random.default_rng(seed)
+    n = 203
+    pos = rng.uniform(-6, 6, (n, 3)).astype(np.float32)
+    pos[::7] *= 1e4                               # far outside the guard band
+    k = len(pos[5::3])                            # and at every distance from it
+    pos[5::3] = np.stack([np.geomspace(0.5, 5e3, k) * rng.choice([-1, 1], k), rng.uniform(-1, 1, k),
+                          rng.uniform(-1, 1, k)], axis=1)
+    pos[1::11] *= 1e-30
+    pos[2::13] = rng.uniform(-1e30, 1e30, (len(pos[2::13]), 3))
+    pos[3::29, 0] = np.inf
+    pos[4::31, 1] = np.nan
+    dt = np.dtype([("p", "<f4", 3), ("c", "<u4")])
+    v = np.zeros(n, dt)
+    v["p"], v["c"] = pos, rng.integers(0, 2**32, n, dtype=np.uint32)
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0.5, 1, -4), D3DXVECTOR3(0, 0, 0),
+                                                    D3DXVECTOR3(0, 1, 0)))
+    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 3, 1.25, 0.5, 50))
+    dev.SetTransform(D3DTS_WORLD, D3DXMatrixRotationY(None, 0.3 + seed))
+    dev.SetRenderState(D3DRS_LIGHTING, FALSE)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
+    vb = dev.CreateVertexBuffer(n * dt.itemsize, 0, D3DFVF_XYZ | D3DFVF_DIFFUSE, D3DPOOL_MANAGED)
+    vb.Lock(0, 0, 0, np.uint8)[:] = v.view(np.uint8)
+    vb.Unlock()
+    dev.SetStreamSource(0, vb, 0, dt.itemsize)
+    positions = dev.process_vertices(0, n)["position"].copy()
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0, 1.0, 0)
+    dev.DrawPrimitive(D3DPT_TRIANGLELIST, 0, n // 3)
+    # identity matrices: positions are clip coordinates; triangles with one vertex at every
+    # distance around the guard band (+-16384 px; the 100 px viewport spans x in [-1, 1])
+    ident = D3DXMatrixIdentity(None)
+    for state in (D3DTS_WORLD, D3DTS_VIEW, D3DTS_PROJECTION):
+        dev.SetTransform(state, ident)
+    m = 60
+    u = np.zeros((m, 3), dt)
+    u["p"][:, 0] = [(-0.5, -0.5, 0.5)] * m
+    u["p"][:, 1] = [(0.5, -0.2, 0.5)] * m
+    u["p"][:, 2, 0] = np.geomspace(100, 600, m) * rng.choice([-1, 1], m)
+    u["p"][:, 2, 1] = rng.uniform(-0.5, 0.5, m)
+    u["p"][:, 2, 2] = 0.5
+    u["c"] = rng.integers(0, 2**32, (m, 3), dtype=np.uint32)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, m, u.ravel(), dt.itemsize)
+    return positions, dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.stats["triangles_clipped"]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_simd_transform_matches_scalar(seed):
+    """The 8-lane transform (vertex.c, AVX-512 builds) against the scalar loop: every
+    position the vertex stage reports bit for bit (NaN where the scalar gives NaN), and the
+    same frame, so the clip codes agree too."""
+    (pa, fa, ca), (pb, fb, cb) = (transformed_scene(make_device(100, 80), seed),
+                                  transformed_scene(no_simd_device(100, 80), seed))
+    assert np.array_equal(pa.view(np.uint32), pb.view(np.uint32))
+    assert np.array_equal(fa, fb)
+    assert ca == cb and ca > 0
+
+
+def no_simd_device(w, h):
+    dev = make_device(w, h)
+    no_simd(dev)
+    return dev
