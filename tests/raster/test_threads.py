@@ -48,33 +48,6 @@ def many_triangles(dev):
     dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, TL_DTYPE.itemsize)
 
 
-def lit_grid(dev):
-    # an indexed 80x80 grid in perspective, lit, with clipping at the near plane
-    n = 80
-    xs = np.linspace(-20, 20, n, dtype=np.float32)
-    gx, gz = np.meshgrid(xs, xs)
-    verts = np.zeros((n * n, 6), np.float32)
-    verts[:, 0], verts[:, 1], verts[:, 2] = gx.ravel(), np.sin(gx.ravel()) * 0.5, gz.ravel()
-    verts[:, 4] = 1.0
-    idx = []
-    for i in range(n - 1):
-        for j in range(n - 1):
-            a, b, c_, d = i * n + j, i * n + j + 1, (i + 1) * n + j, (i + 1) * n + j + 1
-            idx += [a, c_, b, b, c_, d]
-    dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
-    m = D3DMATERIAL9()
-    m.Diffuse = m.Ambient = D3DXCOLOR(0.2, 0.6, 1.0, 1.0)
-    dev.SetMaterial(m)
-    dev.LightEnable(0, TRUE)
-    dev.SetRenderState(D3DRS_AMBIENT, 0xFF202020)
-    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 3, -15), D3DXVECTOR3(0, 0, 0),
-                                                    D3DXVECTOR3(0, 1, 0)))
-    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 3, 4 / 3, 0.5, 100))
-    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
-    dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, n * n, len(idx) // 3, np.array(idx, np.uint16),
-                               D3DFMT_INDEX16, verts, 24)
-
-
 def grid_mesh(n, order):
     """An n x n lit grid's vertices and its triangles' indices, in row order or shuffled."""
     xs = np.linspace(-20, 20, n, dtype=np.float32)
@@ -104,6 +77,14 @@ def lit_camera(dev):
     dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 3, 4 / 3, 0.5, 100))
     dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
     dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+
+
+def lit_grid(dev):
+    # an indexed 80x80 grid in perspective, lit, with clipping at the near plane
+    verts, tris = grid_mesh(80, "rows")
+    lit_camera(dev)
+    dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, len(verts), len(tris), tris.ravel(),
+                               D3DFMT_INDEX16, verts, 24)
 
 
 def shuffled_grid(dev):
