@@ -169,7 +169,7 @@ struct tri {
     float diwdx;
     double rv[MAXV], dady[MAXV];  /* varyings (times 1/w when persp) at (col0, y) */
     float dadx[MAXV];
-    float flat[8];               /* provoking-vertex colours for D3DSHADE_FLAT */
+    float flat[4];               /* provoking-vertex colour for D3DSHADE_FLAT */
 };
 
 struct context;

@@ -170,7 +170,7 @@ void setup_and_raster(struct context *ctx, const struct pvert *v[3], const float
         t.dadx[j] = (float)dx;
     }
 #undef PLANE
-    if (d->fs.flat) memcpy(t.flat, provoking, (size_t)(nv < 8 ? nv : 8) * sizeof(float));
+    if (d->fs.flat) memcpy(t.flat, provoking, sizeof(t.flat));
 
     if (ctx->small && t.zint && xmax - xmin < 16 * SUBPIX && ymax - ymin < 16 * SUBPIX) {
         const int64_t cx[3] = {X[order[0]], X[order[1]], X[order[2]]};
