@@ -238,11 +238,11 @@ static void run_chunk_private(struct context *ctx, const struct d3d9emu_draw *dr
     if (ctx->tid == 0) ctx->stats.vertices += n;
 }
 
-/* One run of vertices [first, first + n) and its primitives. With two threads each transforms
- * its share of the vertices (split) and they meet; for solid triangles each then filters its
- * share of the triangles and they meet again; both walk the survivors (or, for lines and
- * points, every primitive) rasterizing their own rows, and meet before the vertex buffers
- * are reused. */
+/* One run of vertices [first, first + n) and its primitives. With two threads (and no private
+ * vertex ranges, run_chunk_private) each transforms its share of the vertices (split) and they
+ * meet; for solid triangles each then filters its share of the triangles and they meet again;
+ * both walk the survivors (or, for lines and points, every primitive) rasterizing their own
+ * rows, and meet before the vertex buffers are reused. */
 static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
                       int split)
 {

@@ -1,11 +1,13 @@
 /* threads.c - one worker thread beside the caller's, for large draws.
  *
- * Both threads run the same sequence of phases for a draw: each transforms its share of the
- * vertices and filters its share of the triangles, then both walk the survivors in order,
- * each rasterizing only the rows it owns (thread 0 those above a split row chosen from the
- * triangles' estimated cost). A pixel is therefore written by one thread, in primitive order,
- * and frames are bit-identical to the single-threaded ones. Within a draw the threads meet at
- * a spinning barrier; between draws the worker sleeps on a condition variable.
+ * Both threads run the same sequence of phases for a draw (draw.c): each transforms its share
+ * of the vertices (for ordered meshes, the vertices its own share of the triangles uses, into
+ * its own scratch) and filters its share of the triangles, then both walk the survivors in
+ * order, each rasterizing only the rows it owns (thread 0 those above a split row chosen from
+ * the triangles' estimated cost). A pixel is therefore written by one thread, in primitive
+ * order, and frames are bit-identical to the single-threaded ones. Within a draw the threads
+ * meet at a spinning barrier; between draws the worker polls for a while, then sleeps on a
+ * condition variable.
  */
 #define _POSIX_C_SOURCE 200809L   /* clock_gettime, sched_yield under -std=c11 */
 #include <pthread.h>
