@@ -432,13 +432,47 @@ static ALWAYS_INLINE void shade2x8(const struct row *ra, const struct row *rb, c
     }
 }
 
+/* A span, 16 pixels a step. When the depth of every block fits depth_lanes' 32-bit form
+ * (checked once, at the span's first and last block: the high part moves monotonically), the
+ * loop steps the fixed-point depth and the walk index instead of recomputing them per block;
+ * the values are the same integers and the same floats as shade16's. */
 static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri *t, uint32_t *cp,
                                            uint32_t *dp, int n, uint32_t amask, const int ztest,
                                            const int zfunc, const int flat, const int persp)
 {
-    for (int i = 0; i < n; i += 16) {
+    const int64_t dZ = r->dZ, first = r->Zr + dZ * (int64_t)r->i0;
+    const int64_t last = first + dZ * (int64_t)((n - 1) & ~15);
+    const int64_t h0 = first >> Z_FRAC, h1 = last >> Z_FRAC;
+    if (ztest && !(dZ > -(1ll << 26) && dZ < (1ll << 26) && r->zmax < (1ll << 30) && h0 > -(1ll << 30) &&
+                   h0 < (1ll << 30) && h1 > -(1ll << 30) && h1 < (1ll << 30))) {
+        for (int i = 0; i < n; i += 16) {
+            const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
+            shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, persp);
+        }
+        return;
+    }
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i dzl = _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)dZ));
+    const __m512i zmax = _mm512_set1_epi32((int32_t)r->zmax);
+    const __m512 v[4] = {_mm512_set1_ps(r->v[0]), _mm512_set1_ps(r->v[1]), _mm512_set1_ps(r->v[2]),
+                         _mm512_set1_ps(r->v[3])};
+    const __m512 iw = _mm512_set1_ps(r->iw), step = _mm512_set1_ps(16.0f);
+    __m512 fi = _mm512_cvtepi32_ps(_mm512_add_epi32(lane, _mm512_set1_epi32(r->i0)));
+    int64_t base = first;
+    for (int i = 0; i < n; i += 16, base += 16 * dZ, fi = _mm512_add_ps(fi, step)) {
         const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
-        shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, persp);
+        __mmask16 pass = live;
+        __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
+        if (ztest) {
+            const __m512i lo = _mm512_add_epi32(_mm512_set1_epi32((int32_t)(base & ((1ll << Z_FRAC) - 1))), dzl);
+            const __m512i z = _mm512_add_epi32(_mm512_srai_epi32(lo, Z_FRAC), _mm512_set1_epi32((int32_t)(base >> Z_FRAC)));
+            zq = _mm512_min_epi32(_mm512_max_epi32(z, _mm512_setzero_si512()), zmax);
+            old = _mm512_maskz_loadu_epi32(live, dp + i);
+            pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
+        }
+        if (!pass) continue;
+        _mm512_mask_storeu_epi32(cp + i, pass, color_lanes(r, t, v, fi, iw, amask, flat, persp));
+        if (ztest) _mm512_mask_storeu_epi32(dp + i, pass, depth_word(zq, old));
     }
 }
 

@@ -55,6 +55,10 @@ def random_scene(dev, seed, zfunc, shade, spec, persp):
     extent = np.repeat(rng.uniform(0.5, 16, (n, 2)), 3, axis=0)
     small["p"][:, :2] = centre + rng.uniform(-0.5, 0.5, (3 * n, 2)) * extent
     dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, small, dt.itemsize)
+    # nearly level depth (slopes under 2^-22 per pixel: the spans' 32-bit depth steps)
+    level = v.copy()
+    level["p"][:, 2] = 0.5 + rng.uniform(0, 2e-5, 3 * n)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, level, dt.itemsize)
     return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy()
 
 
