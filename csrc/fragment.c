@@ -324,23 +324,36 @@ static ALWAYS_INLINE __m512i pack_pixels16(__m512i b, __m512i g, __m512i r, __m5
     return _mm512_shuffle_epi8(bytes, order);
 }
 
+/* Whether the depths (base + dZ l) >> Z_FRAC of a block fit 32-bit lanes: with q = dZ >> Z_FRAC
+ * and r = dZ - q 2^Z_FRAC (in [0, 2^Z_FRAC)), base = h 2^Z_FRAC + lo, the depth is
+ * h + q l + ((lo + r l) >> Z_FRAC) exactly, every term within 32 bits while |h| < 2^30 and
+ * |q| < 2^26 for l <= 15 - any slope a unorm depth walk has but a sliver's. */
+static ALWAYS_INLINE int depth_fits32(int64_t h, int64_t dZ, int64_t zmax)
+{
+    const int64_t q = dZ >> Z_FRAC;
+    return q > -(1ll << 26) && q < (1ll << 26) && h > -(1ll << 30) && h < (1ll << 30) && zmax < (1ll << 30);
+}
+
+/* That form for 16 lanes: h and lo broadcast per lane group, ql = q l and rl = r l per lane. */
+static ALWAYS_INLINE __m512i depth32(__m512i h, __m512i lo, __m512i ql, __m512i rl, __m512i zmax)
+{
+    const __m512i z = _mm512_add_epi32(_mm512_add_epi32(h, ql), _mm512_srai_epi32(_mm512_add_epi32(lo, rl), Z_FRAC));
+    return _mm512_min_epi32(_mm512_max_epi32(z, _mm512_setzero_si512()), zmax);
+}
+
 /* The quantised depth of 16 lanes: lanes 0-7 at walk offsets 0-7 from the 64-bit fixed-point
  * value base0, lanes 8-15 at offsets 0-7 from base1, (base + dZ l) >> Z_FRAC clamped to
  * [0, zmax] - exact integers, so any grouping of pixels into lanes gives the same depths. */
 static ALWAYS_INLINE __m512i depth_lanes(int64_t base0, int64_t base1, int64_t dZ, int64_t zmax)
 {
     const int64_t h0 = base0 >> Z_FRAC, h1 = base1 >> Z_FRAC, m = (1ll << Z_FRAC) - 1;
-    if (dZ > -(1ll << 26) && dZ < (1ll << 26) && h0 > -(1ll << 30) && h0 < (1ll << 30) &&
-        h1 > -(1ll << 30) && h1 < (1ll << 30) && zmax < (1ll << 30)) {
-        /* in 32-bit lanes: (base + dZ l) >> 24 = h + ((lo + dZ l) >> 24), exact while
-         * 7 |dZ| + 2^24 < 2^31 - the usual case, depth changing slowly */
+    if (depth_fits32(h0, dZ, zmax) && depth_fits32(h1, dZ, zmax)) {
         const __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+        const __m512i h = _mm512_inserti32x8(_mm512_set1_epi32((int32_t)h0), _mm256_set1_epi32((int32_t)h1), 1);
         const __m512i lo = _mm512_inserti32x8(_mm512_set1_epi32((int32_t)(base0 & m)),
                                               _mm256_set1_epi32((int32_t)(base1 & m)), 1);
-        const __m512i hi = _mm512_inserti32x8(_mm512_set1_epi32((int32_t)h0), _mm256_set1_epi32((int32_t)h1), 1);
-        const __m512i t = _mm512_add_epi32(lo, _mm512_mullo_epi32(idx, _mm512_set1_epi32((int32_t)dZ)));
-        const __m512i z = _mm512_max_epi32(_mm512_add_epi32(_mm512_srai_epi32(t, Z_FRAC), hi), _mm512_setzero_si512());
-        return _mm512_min_epi32(z, _mm512_set1_epi32((int32_t)zmax));
+        return depth32(h, lo, _mm512_mullo_epi32(idx, _mm512_set1_epi32((int32_t)(dZ >> Z_FRAC))),
+                       _mm512_mullo_epi32(idx, _mm512_set1_epi32((int32_t)(dZ & m))), _mm512_set1_epi32((int32_t)zmax));
     }
     const __m512i lane64 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
     const __m512i dz = _mm512_mullo_epi64(lane64, _mm512_set1_epi64(dZ)), top = _mm512_set1_epi64(zmax);
@@ -432,7 +445,7 @@ static ALWAYS_INLINE void shade2x8(const struct row *ra, const struct row *rb, c
     }
 }
 
-/* A span, 16 pixels a step. When the depth of every block fits depth_lanes' 32-bit form
+/* A span, 16 pixels a step. When the depth of every block fits the 32-bit form
  * (checked once, at the span's first and last block: the high part moves monotonically), the
  * loop steps the fixed-point depth and the walk index instead of recomputing them per block;
  * the values are the same integers and the same floats as shade16's. */
@@ -442,9 +455,7 @@ static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri
 {
     const int64_t dZ = r->dZ, first = r->Zr + dZ * (int64_t)r->i0;
     const int64_t last = first + dZ * (int64_t)((n - 1) & ~15);
-    const int64_t h0 = first >> Z_FRAC, h1 = last >> Z_FRAC;
-    if (ztest && !(dZ > -(1ll << 26) && dZ < (1ll << 26) && r->zmax < (1ll << 30) && h0 > -(1ll << 30) &&
-                   h0 < (1ll << 30) && h1 > -(1ll << 30) && h1 < (1ll << 30))) {
+    if (ztest && !(depth_fits32(first >> Z_FRAC, dZ, r->zmax) && depth_fits32(last >> Z_FRAC, dZ, r->zmax))) {
         for (int i = 0; i < n; i += 16) {
             const __mmask16 live = n - i >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << (n - i)) - 1);
             shade16(r, t, cp + i, ztest ? dp + i : NULL, r->i0 + i, live, amask, ztest, zfunc, flat, persp);
@@ -452,7 +463,9 @@ static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri
         return;
     }
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512i dzl = _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)dZ));
+    const int64_t m = (1ll << Z_FRAC) - 1;
+    const __m512i ql = _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)(dZ >> Z_FRAC)));
+    const __m512i rl = _mm512_mullo_epi32(lane, _mm512_set1_epi32((int32_t)(dZ & m)));
     const __m512i zmax = _mm512_set1_epi32((int32_t)r->zmax);
     const __m512 v[4] = {_mm512_set1_ps(r->v[0]), _mm512_set1_ps(r->v[1]), _mm512_set1_ps(r->v[2]),
                          _mm512_set1_ps(r->v[3])};
@@ -464,9 +477,8 @@ static ALWAYS_INLINE void fast_loop_avx512(const struct row *r, const struct tri
         __mmask16 pass = live;
         __m512i zq = _mm512_setzero_si512(), old = _mm512_setzero_si512();
         if (ztest) {
-            const __m512i lo = _mm512_add_epi32(_mm512_set1_epi32((int32_t)(base & ((1ll << Z_FRAC) - 1))), dzl);
-            const __m512i z = _mm512_add_epi32(_mm512_srai_epi32(lo, Z_FRAC), _mm512_set1_epi32((int32_t)(base >> Z_FRAC)));
-            zq = _mm512_min_epi32(_mm512_max_epi32(z, _mm512_setzero_si512()), zmax);
+            zq = depth32(_mm512_set1_epi32((int32_t)(base >> Z_FRAC)), _mm512_set1_epi32((int32_t)(base & m)), ql, rl,
+                         zmax);
             old = _mm512_maskz_loadu_epi32(live, dp + i);
             pass &= depth_mask(zfunc, zq, _mm512_srli_epi32(old, 8));
         }
