@@ -492,10 +492,10 @@ def paired_worker(peer, scene, threads, repeats, budget):
     emu_frame = captured[0]
     pc = time.perf_counter
     t0 = pc()
-    for _ in range(2):
+    for _ in range(run.WARMUP):
         emu_frame()
         gl_frame()
-    pair = (pc() - t0) / 2
+    pair = (pc() - t0) / run.WARMUP
     n = max(3, min(repeats, int(budget / max(pair, 1e-6))))
     te, tp = [], []
     for i in range(n):

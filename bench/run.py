@@ -36,7 +36,13 @@ def make_device(width, height, devtype=None):
     return d3d.CreateDevice(0, devtype or D3DDEVTYPE_HAL, None, D3DCREATE_HARDWARE_VERTEXPROCESSING, pp)
 
 
-def timed(frame, repeats, warmup=2):
+WARMUP = 8
+
+
+def timed(frame, repeats, warmup=WARMUP):
+    """The median time of `repeats` frames after `warmup` untimed ones: enough for caches and
+    for the two-thread split, which learns each draw's shares from the threads' measured
+    speeds over the first few frames."""
     for _ in range(warmup):
         frame()
     times = []
@@ -179,7 +185,7 @@ def scene_point_light(repeats, shade=None, name="point_light"):
         readback(dev)
     t = timed(frame, repeats)
     after = dev.stats
-    frames = repeats + 2
+    frames = repeats + WARMUP
     tris = (after["triangles"] - before["triangles"]) // frames
     frags = (after["fragments"] - before["fragments"]) // frames
     return {"scene": name, "size": "800x600", "frame_ms": round(t * 1e3, 3), "triangles": tris,
@@ -222,7 +228,7 @@ def scene_tiny_tris(repeats):
         readback(dev)
     before = dev.stats["triangles_rasterized"]
     t = timed(frame, repeats)
-    drawn = (dev.stats["triangles_rasterized"] - before) // (repeats + 2)
+    drawn = (dev.stats["triangles_rasterized"] - before) // (repeats + WARMUP)
     return {"scene": "tiny_tris", "size": "800x600", "frame_ms": round(t * 1e3, 3),
             "mtri_per_s": round(n / t / 1e6, 2), "rasterized": drawn}
 
