@@ -30,15 +30,11 @@ def big_quads(dev):
         dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, v, TL_DTYPE.itemsize)
 
 
-def many_triangles(dev):
-    # 20,000 random small and large triangles in one draw: vertices split between the threads,
-    # chunked, every ZFUNC-relevant overlap resolved in primitive order
-    rng = np.random.default_rng(11)
-    n = 20000
+def draw_screen_triangles(dev, rng, pts):
+    """One DrawPrimitiveUP of pretransformed triangles (pts: n x 3 x 2 pixels), each at one
+    random depth, random vertex colours, no culling."""
+    n = len(pts)
     v = np.zeros(3 * n, TL_DTYPE)
-    c = rng.uniform([0, 0], [320, 240], (n, 2))
-    size = rng.choice([2.0, 6.0, 40.0], n)
-    pts = c[:, None, :] + rng.uniform(-1, 1, (n, 3, 2)) * size[:, None, None]
     v["x"], v["y"] = pts[..., 0].ravel(), pts[..., 1].ravel()
     v["z"] = np.repeat(rng.uniform(0, 1, n), 3)
     v["rhw"] = 1.0
@@ -46,6 +42,16 @@ def many_triangles(dev):
     dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
     dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
     dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, TL_DTYPE.itemsize)
+
+
+def many_triangles(dev):
+    # 20,000 random small and large triangles in one draw: vertices split between the threads,
+    # chunked, every ZFUNC-relevant overlap resolved in primitive order
+    rng = np.random.default_rng(11)
+    n = 20000
+    c = rng.uniform([0, 0], [320, 240], (n, 2))
+    size = rng.choice([2.0, 6.0, 40.0], n)
+    draw_screen_triangles(dev, rng, c[:, None, :] + rng.uniform(-1, 1, (n, 3, 2)) * size[:, None, None])
 
 
 def grid_mesh(n, order):
@@ -141,18 +147,11 @@ def band_of_triangles(y_lo, y_hi):
     def scene(dev):
         rng = np.random.default_rng(5)
         n = 3000
-        v = np.zeros(3 * n, TL_DTYPE)
         c = rng.uniform([0, y_lo], [320, y_hi], (n, 2))
         pts = c[:, None, :] + rng.uniform(-4, 4, (n, 3, 2))
         # every 100th reaches past the guard band, within the same rows: clipped
         pts[::100, 0, 0], pts[::100, 1, 0] = -60000.0, 60000.0
-        v["x"], v["y"] = pts[..., 0].ravel(), pts[..., 1].ravel()
-        v["z"] = np.repeat(rng.uniform(0, 1, n), 3)
-        v["rhw"] = 1.0
-        v["color"] = rng.integers(0, 2**32, 3 * n, dtype=np.uint32)
-        dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
-        dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
-        dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, n, v, TL_DTYPE.itemsize)
+        draw_screen_triangles(dev, rng, pts)
     return scene
 
 
