@@ -314,24 +314,27 @@ def gl_point_light(g):
     return draw
 
 
-def gl_fill(g):
-    np, gl, r10, r11 = g.np, g.gl, g.r10, g.r11
-    dt = np.dtype([("p", "<f4", 4), ("c", "<u4")])
-    v = np.zeros((10, 4), dt)
-    for k in range(10):
-        z = 0.95 - 0.09 * k
-        v["p"][k] = [(0, 0, z, 1), (W, 0, z, 1), (0, H, z, 1), (W, H, z, 1)]
-        v["c"][k] = [0xFFFF0000, 0xFF00FF00, 0xFF0000FF, 0xFFFFFFFF]
+def gl_screen_arrays(g, v, depth_func):
+    """The state of the pretransformed scenes: SCREEN_VERTEX data v in a static VBO, pixel
+    coordinates through screen_ortho, D3DCOLOR bytes as GL_BGRA colours."""
+    np, gl, r11 = g.np, g.gl, g.r11
     g.buffer(gl.GL_ARRAY_BUFFER, v.ravel())
-    g.common_state(gl.GL_LESS)                              # run.py sets D3DCMP_LESS
+    g.common_state(depth_func)
     gl.glClearColor(0, 0, 0, 0)
     g.load_matrix(gl.GL_PROJECTION, screen_ortho(np))
     g.load_matrix(gl.GL_MODELVIEW, np.eye(4))
     gl.glEnableClientState(gl.GL_VERTEX_ARRAY)
     gl.glEnableClientState(gl.GL_COLOR_ARRAY)
-    r11.glVertexPointer(4, gl.GL_FLOAT, dt.itemsize, g.off(0))
-    r11.glColorPointer(gl.GL_BGRA, gl.GL_UNSIGNED_BYTE, dt.itemsize, g.off(16))   # D3DCOLOR bytes
-    clear_bits = gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT
+    r11.glVertexPointer(4, gl.GL_FLOAT, v.dtype.itemsize, g.off(0))
+    r11.glColorPointer(gl.GL_BGRA, gl.GL_UNSIGNED_BYTE, v.dtype.itemsize, g.off(16))
+    return gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT
+
+
+def gl_fill(g):
+    """run.scene_fill's quads (run.fill_quads)."""
+    import run
+    gl, r10, r11 = g.gl, g.r10, g.r11
+    clear_bits = gl_screen_arrays(g, run.fill_quads(W, H), gl.GL_LESS)   # run.py sets D3DCMP_LESS
     STRIP = gl.GL_TRIANGLE_STRIP
 
     def draw():
@@ -342,36 +345,12 @@ def gl_fill(g):
 
 
 def gl_tiny_tris(g):
-    """The same 100,000 triangles as run.scene_tiny_tris (same generator and seed)."""
-    np, gl, r10, r11 = g.np, g.gl, g.r10, g.r11
-    rng = np.random.default_rng(1)
-    n = 100_000
-    centre = rng.uniform([5, 5], [W - 5, H - 5], (n, 2))
-    ang = rng.uniform(0, 2 * np.pi, n)
-    s = np.sqrt(40 / np.sqrt(3))
-    pts = np.zeros((n, 3, 2))
-    for k in range(3):
-        a = ang + k * 2 * np.pi / 3
-        pts[:, k, 0] = centre[:, 0] + s / np.sqrt(3) * np.cos(a)
-        pts[:, k, 1] = centre[:, 1] + s / np.sqrt(3) * np.sin(a)
-    dt = np.dtype([("p", "<f4", 4), ("c", "<u4")])
-    v = np.zeros((n, 3), dt)
-    v["p"][..., :2] = pts
-    v["p"][..., 2] = rng.uniform(0, 1, (n, 1))
-    v["p"][..., 3] = 1.0
-    v["c"] = rng.integers(0, 2**32, (n, 3), dtype=np.uint32) | 0xFF000000
-    v = v.ravel()
-    g.buffer(gl.GL_ARRAY_BUFFER, v)
-    g.common_state(gl.GL_LEQUAL)
-    gl.glClearColor(0, 0, 0, 0)
-    g.load_matrix(gl.GL_PROJECTION, screen_ortho(np))
-    g.load_matrix(gl.GL_MODELVIEW, np.eye(4))
-    gl.glEnableClientState(gl.GL_VERTEX_ARRAY)
-    gl.glEnableClientState(gl.GL_COLOR_ARRAY)
-    r11.glVertexPointer(4, gl.GL_FLOAT, dt.itemsize, g.off(0))
-    r11.glColorPointer(gl.GL_BGRA, gl.GL_UNSIGNED_BYTE, dt.itemsize, g.off(16))
-    clear_bits = gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT
-    TRI, count = gl.GL_TRIANGLES, 3 * n
+    """run.scene_tiny_tris' triangles (run.tiny_tris_vertices)."""
+    import run
+    gl, r10, r11 = g.gl, g.r10, g.r11
+    v = run.tiny_tris_vertices(W, H)
+    clear_bits = gl_screen_arrays(g, v, gl.GL_LEQUAL)
+    TRI, count = gl.GL_TRIANGLES, len(v)
 
     def draw():
         r10.glClear(clear_bits)

@@ -57,6 +57,42 @@ def readback(dev):
     return dev.GetBackBuffer(0, 0, D3DBACKBUFFER_TYPE_MONO).pixels().copy()
 
 
+# ---------------------------------------------------------------- scene data
+# (bench/peers.py draws the same arrays through GL)
+SCREEN_VERTEX = np.dtype([("p", "<f4", 4), ("c", "<u4")])     # XYZRHW | DIFFUSE
+
+
+def fill_quads(w, h):
+    """fill's 10 full-screen quads as triangle strips, (10, 4) SCREEN_VERTEX, back to front."""
+    q = np.zeros((10, 4), SCREEN_VERTEX)
+    for k in range(10):
+        z = 0.95 - 0.09 * k        # back to front: every quad passes the depth test
+        q["p"][k] = [(0, 0, z, 1), (w, 0, z, 1), (0, h, z, 1), (w, h, z, 1)]
+        q["c"][k] = [0xFFFF0000, 0xFF00FF00, 0xFF0000FF, 0xFFFFFFFF]
+    return q
+
+
+def tiny_tris_vertices(w, h, n=100_000):
+    """tiny_tris' triangle list: n clockwise triangles of 10 px^2 at random places, depths and
+    colours (seeded), 3 n SCREEN_VERTEX."""
+    rng = np.random.default_rng(1)
+    centre = rng.uniform([5, 5], [w - 5, h - 5], (n, 2))
+    ang = rng.uniform(0, 2 * np.pi, n)
+    # an equilateral-ish triangle of area 10 px^2: side s with s^2 sqrt(3)/4 = 10
+    s = np.sqrt(40 / np.sqrt(3))
+    pts = np.zeros((n, 3, 2))
+    for k in range(3):
+        a = ang + k * 2 * np.pi / 3     # increasing angle in y-down coordinates: clockwise
+        pts[:, k, 0] = centre[:, 0] + s / np.sqrt(3) * np.cos(a)
+        pts[:, k, 1] = centre[:, 1] + s / np.sqrt(3) * np.sin(a)
+    v = np.zeros((n, 3), SCREEN_VERTEX)
+    v["p"][..., :2] = pts
+    v["p"][..., 2] = rng.uniform(0, 1, (n, 1))
+    v["p"][..., 3] = 1.0
+    v["c"] = rng.integers(0, 2**32, (n, 3), dtype=np.uint32) | 0xFF000000
+    return v.ravel()
+
+
 # ---------------------------------------------------------------- scenes
 def scene_color_cube(repeats):
     import color_cube as s
@@ -75,14 +111,8 @@ def scene_fill(repeats):
     w, h = 800, 600
     dev = make_device(w, h)
     dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_LESS)
-    dt = np.dtype([("p", "<f4", 4), ("c", "<u4")])
-    quads = []
-    for k in range(10):
-        z = 0.95 - 0.09 * k        # back to front: every quad passes the depth test
-        q = np.zeros(4, dt)
-        q["p"] = [(0, 0, z, 1), (w, 0, z, 1), (0, h, z, 1), (w, h, z, 1)]
-        q["c"] = [0xFFFF0000, 0xFF00FF00, 0xFF0000FF, 0xFFFFFFFF]
-        quads.append(q)
+    quads = fill_quads(w, h)
+    dt = SCREEN_VERTEX
     dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
 
     def frame():
@@ -200,24 +230,8 @@ def scene_tiny_tris(repeats):
     """100,000 random front-facing triangles of 10 px^2, random depth, per-vertex colours."""
     w, h = 800, 600
     dev = make_device(w, h)
-    rng = np.random.default_rng(1)
-    n = 100_000
-    centre = rng.uniform([5, 5], [w - 5, h - 5], (n, 2))
-    ang = rng.uniform(0, 2 * np.pi, n)
-    # an equilateral-ish triangle of area 10 px^2: side s with s^2 sqrt(3)/4 = 10
-    s = np.sqrt(40 / np.sqrt(3))
-    pts = np.zeros((n, 3, 2))
-    for k in range(3):
-        a = ang + k * 2 * np.pi / 3     # increasing angle in y-down coordinates: clockwise
-        pts[:, k, 0] = centre[:, 0] + s / np.sqrt(3) * np.cos(a)
-        pts[:, k, 1] = centre[:, 1] + s / np.sqrt(3) * np.sin(a)
-    dt = np.dtype([("p", "<f4", 4), ("c", "<u4")])
-    v = np.zeros((n, 3), dt)
-    v["p"][..., :2] = pts
-    v["p"][..., 2] = rng.uniform(0, 1, (n, 1))
-    v["p"][..., 3] = 1.0
-    v["c"] = rng.integers(0, 2**32, (n, 3), dtype=np.uint32) | 0xFF000000
-    v = v.ravel()
+    v = tiny_tris_vertices(w, h)
+    n, dt = len(v) // 3, SCREEN_VERTEX
     dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
 
     def frame():

@@ -14,7 +14,6 @@ percentile in 1/255 steps, and PSNR.
 """
 import os
 import sys
-import time
 
 import numpy as np
 
@@ -22,16 +21,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path[:0] = [os.path.dirname(HERE), HERE]
 
 from d3d9emu import *  # noqa: E402,F401,F403
-
-
-def _median_time(frame, repeats):
-    frame()
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        frame()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
 
 
 def error(img, truth, mask):
@@ -56,7 +45,7 @@ def configurations(repeats=9):
         def frame():
             draw()
             frames[name] = dev.GetBackBuffer(0, 0, 0).to_rgba()
-        times[name] = _median_time(frame, repeats if devtype == D3DDEVTYPE_HAL else 1)
+        times[name] = run.timed(frame, repeats if devtype == D3DDEVTYPE_HAL else 1, warmup=1)
     truth = frames.pop("truth")
     mask = truth[..., :3].astype(int).sum(-1) != 3 * 255      # not the white clear
     out = []
@@ -112,7 +101,7 @@ def sweep(repeats=9, slices_list=(8, 12, 16, 24, 32, 48, 64, 96, 128), truth_sli
 
             def frame():
                 holder["img"] = draw()
-            t = _median_time(frame, repeats)
+            t = run.timed(frame, repeats, warmup=1)
             line = {"experiment": "sphere_sweep", "shade": label, "slices": slices,
                     "triangles": 2 * slices * (max(2, slices // 2) - 1), "frame_ms": round(t * 1e3, 3)}
             line.update(error(holder["img"], truth, mask))
