@@ -71,3 +71,17 @@ COUNT_COLOR = 0x00000001
 
 def coverage(dev):
     return frame(dev)[:, :, 2].astype(int)
+
+
+def look_at(eye, at, up=(0, 1, 0), lh=True):
+    """D3DXMatrixLookAtLH (or RH) written out in float64, row vectors: the tests' reference."""
+    eye, at, up = (np.asarray(a, np.float64) for a in (eye, at, up))
+    z = (at - eye) if lh else (eye - at)
+    z /= np.linalg.norm(z)
+    x = np.cross(up, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2] = x, y, z
+    m[3, :3] = -x @ eye, -y @ eye, -z @ eye
+    return m

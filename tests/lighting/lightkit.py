@@ -2,6 +2,7 @@
 import numpy as np
 
 from d3d9emu import *
+from helpers import look_at
 from lightref import DEFAULT_STATES, d3dcolor_to_rgba
 
 STATE_IDS = dict(specularenable=D3DRS_SPECULARENABLE, localviewer=D3DRS_LOCALVIEWER,
@@ -124,16 +125,7 @@ def set_matrices(dev, world, view, projection=None):
 
 def look_at_lh(eye, at, up=(0, 1, 0)):
     """D3DXMatrixLookAtLH written out (row vectors), float64."""
-    eye, at, up = (np.asarray(v, np.float64) for v in (eye, at, up))
-    z = at - eye
-    z /= np.linalg.norm(z)
-    x = np.cross(up, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2] = x, y, z
-    m[3, :3] = -x @ eye, -y @ eye, -z @ eye
-    return m
+    return look_at(eye, at, up)
 
 
 def ortho_lh(w, h, zn, zf):

@@ -10,6 +10,7 @@ import operator
 import numpy as np
 import pytest
 
+from helpers import look_at
 from d3d9emu.constants import D3DCOLOR_ARGB, D3DCOLOR_COLORVALUE, D3DCOLOR_XRGB
 from d3d9emu.d3dx import *  # noqa: F401,F403
 from d3d9emu.d3dx import math as dm
@@ -104,19 +105,6 @@ def np_ypr_explicit(y, p, r):
 def np_coord(v, m):
     t = np.append(np.asarray(v, float), 1.0) @ m
     return t[:3] / t[3]
-
-
-def np_look_at(eye, at, up, lh=True):
-    eye, at, up = (np.asarray(a, float) for a in (eye, at, up))
-    z = (at - eye) if lh else (eye - at)
-    z /= np.linalg.norm(z)
-    x = np.cross(up, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2] = x, y, z
-    m[3, :3] = -x @ eye, -y @ eye, -z @ eye
-    return m
 
 
 def f32_angle(a):
@@ -694,7 +682,7 @@ def test_yaw_pitch_roll():
 def test_look_at():
     eye, at, up = D3DXVECTOR3(3, 4, -5), D3DXVECTOR3(-1, 0.5, 2), D3DXVECTOR3(0, 1, 0)
     V = D3DXMatrixLookAtLH(None, eye, at, up)
-    close(mat(V), np_look_at(vec(eye), vec(at), vec(up)), rtol=1e-5, atol=1e-6)
+    close(mat(V), look_at(vec(eye), vec(at), vec(up)), rtol=1e-5, atol=1e-6)
     close(vec(D3DXVec3TransformCoord(None, eye, V)), [0, 0, 0], atol=1e-5)
     dist = np.linalg.norm(vec(at) - vec(eye))
     close(vec(D3DXVec3TransformCoord(None, at, V)), [0, 0, dist], atol=1e-5)
@@ -703,7 +691,7 @@ def test_look_at():
     r = mat(V)[:3, :3]
     close(r @ r.T, np.eye(3), atol=1e-6)
     VR = D3DXMatrixLookAtRH(None, eye, at, up)
-    close(mat(VR), np_look_at(vec(eye), vec(at), vec(up), lh=False), rtol=1e-5, atol=1e-6)
+    close(mat(VR), look_at(vec(eye), vec(at), vec(up), lh=False), rtol=1e-5, atol=1e-6)
     close(vec(D3DXVec3TransformCoord(None, at, VR)), [0, 0, -dist], atol=1e-5)
 
 
