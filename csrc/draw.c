@@ -19,6 +19,29 @@ static uint64_t vertices_for(uint32_t type, uint64_t count)
     }
 }
 
+/* The smallest and largest of indices [i0, i1) of an indexed draw, in branch-free loops that
+ * vectorise. */
+static void index_range(const struct d3d9emu_draw *draw, uint64_t i0, uint64_t i1, uint32_t *imin,
+                        uint32_t *imax)
+{
+    uint32_t lo = UINT32_MAX, hi = 0;
+    if (draw->index_size == 2) {
+        const uint16_t *ix = draw->indices;
+        for (uint64_t k = i0; k < i1; k++) {
+            lo = ix[k] < lo ? ix[k] : lo;
+            hi = ix[k] > hi ? ix[k] : hi;
+        }
+    } else {
+        const uint32_t *ix = draw->indices;
+        for (uint64_t k = i0; k < i1; k++) {
+            lo = ix[k] < lo ? ix[k] : lo;
+            hi = ix[k] > hi ? ix[k] : hi;
+        }
+    }
+    *imin = lo;
+    *imax = hi;
+}
+
 /* The run [first, first + n) of vertex numbers the draw touches; 0 on an index error. */
 static int vertex_run(struct context *ctx, const struct d3d9emu_draw *draw, uint64_t nidx,
                       uint32_t *first, uint32_t *n)
@@ -35,22 +58,10 @@ static int vertex_run(struct context *ctx, const struct d3d9emu_draw *draw, uint
         *n = (uint32_t)nidx;
         return 1;
     }
-    /* the smallest and largest index, in a branch-free loop that vectorises; only a draw
-     * with a bad index is scanned again, for the first bad one */
-    uint32_t imin = UINT32_MAX, imax = 0;
-    if (draw->index_size == 2) {
-        const uint16_t *ix = draw->indices;
-        for (uint64_t k = 0; k < nidx; k++) {
-            imin = ix[k] < imin ? ix[k] : imin;
-            imax = ix[k] > imax ? ix[k] : imax;
-        }
-    } else {
-        const uint32_t *ix = draw->indices;
-        for (uint64_t k = 0; k < nidx; k++) {
-            imin = ix[k] < imin ? ix[k] : imin;
-            imax = ix[k] > imax ? ix[k] : imax;
-        }
-    }
+    /* the smallest and largest index; only a draw with a bad index is scanned again, for
+     * the first bad one */
+    uint32_t imin, imax;
+    index_range(draw, 0, nidx, &imin, &imax);
     const int64_t base = draw->base_vertex, lo = base + imin, hi = base + imax;
     if (lo < 0 || hi >= limit) {
         for (uint64_t k = 0; k < nidx; k++) {
@@ -169,20 +180,8 @@ static void triangle_vertices(const struct d3d9emu_draw *draw, uint32_t first, u
         *hi = (uint32_t)(draw->first_vertex + i1 - first);
         return;
     }
-    uint32_t imin = UINT32_MAX, imax = 0;
-    if (draw->index_size == 2) {
-        const uint16_t *ix = draw->indices;
-        for (uint64_t k = i0; k < i1; k++) {
-            imin = ix[k] < imin ? ix[k] : imin;
-            imax = ix[k] > imax ? ix[k] : imax;
-        }
-    } else {
-        const uint32_t *ix = draw->indices;
-        for (uint64_t k = i0; k < i1; k++) {
-            imin = ix[k] < imin ? ix[k] : imin;
-            imax = ix[k] > imax ? ix[k] : imax;
-        }
-    }
+    uint32_t imin, imax;
+    index_range(draw, i0, i1, &imin, &imax);
     *lo = (uint32_t)((int64_t)draw->base_vertex + imin - first);
     *hi = (uint32_t)((int64_t)draw->base_vertex + imax - first + 1);
 }
