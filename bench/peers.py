@@ -118,8 +118,7 @@ def d3d9emu_worker(scene, threads, repeats, frame_out):
     res["module"] = os.path.dirname(d3d9emu.__file__)
     if frame_out and frames:
         import numpy as np
-        bgrx = np.ascontiguousarray(frames[0]).view(np.uint8).reshape(H, W, 4)
-        np.save(frame_out, bgrx[:, :, [2, 1, 0]])
+        np.save(frame_out, np.ascontiguousarray(frames[0][:, :, :3]))   # RGBA -> RGB
     return res
 
 

@@ -54,7 +54,8 @@ def timed(frame, repeats, warmup=WARMUP):
 
 
 def readback(dev):
-    return dev.GetBackBuffer(0, 0, D3DBACKBUFFER_TYPE_MONO).pixels().copy()
+    """The frame as a user gets it: an (H, W, 4) RGBA numpy copy of the back buffer."""
+    return dev.GetBackBuffer(0, 0, D3DBACKBUFFER_TYPE_MONO).to_rgba()
 
 
 # ---------------------------------------------------------------- scene data

@@ -112,6 +112,7 @@ struct d3d9emu_stats {
     uint64_t busy_ns_main;     /* time each thread worked on shared draws */
     uint64_t busy_ns_worker;
     uint64_t threaded_fills;   /* Clear fills shared with the worker thread */
+    uint64_t threaded_readbacks; /* to_rgba read-backs shared with the worker thread */
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */
@@ -133,6 +134,8 @@ int d3d9emu_render_state_known(uint32_t rs);
 uint32_t d3d9emu_decltype_size(uint32_t type);
 void d3d9emu_fill(struct d3d9emu_context *ctx, uint8_t *base, int32_t pitch, uint32_t bpp, int32_t x0,
                   int32_t y0, int32_t x1, int32_t y1, uint32_t value, uint32_t keep);
+void d3d9emu_read_rgba(struct d3d9emu_context *ctx, const uint8_t *src, int32_t pitch, int32_t width,
+                       int32_t height, uint32_t format, uint8_t *dst);
 HRESULT d3d9emu_draw(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw);
 HRESULT d3d9emu_process_vertices(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw,
                                  uint32_t count, struct d3d9emu_processed_vertex *out);

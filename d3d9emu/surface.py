@@ -117,12 +117,15 @@ class IDirect3DSurface9(Unknown):
         self._check_alive()
         px = self.pixels()
         f = self.format
-        if f in (lib.D3DFMT_A8R8G8B8, lib.D3DFMT_X8R8G8B8):
-            b = px.view(np.uint8).reshape(self.height, self.width, 4)
-            out = b[:, :, [2, 1, 0, 3]].copy()
-        elif f in (lib.D3DFMT_A8B8G8R8, lib.D3DFMT_X8B8G8R8):
-            out = px.view(np.uint8).reshape(self.height, self.width, 4).copy()
-        elif f == lib.D3DFMT_R5G6B5:
+        if f in (lib.D3DFMT_A8R8G8B8, lib.D3DFMT_X8R8G8B8, lib.D3DFMT_A8B8G8R8, lib.D3DFMT_X8B8G8R8):
+            # in C, shared with the device's worker thread when it has one (a numpy byte
+            # shuffle took 3.5 ms at 800x600, a whole point_light frame)
+            out = np.empty((self.height, self.width, 4), np.uint8)
+            ctx = getattr(self._device, "_ctx", ffi.NULL)
+            lib.d3d9emu_read_rgba(ctx, self._cptr, self.pitch, self.width, self.height, f,
+                                  ffi.from_buffer(out))
+            return out
+        if f == lib.D3DFMT_R5G6B5:
             p = px.astype(np.uint32)
             out = np.empty((self.height, self.width, 4), np.uint8)
             out[..., 0] = ((p >> 11) & 31) * 255 // 31
@@ -130,7 +133,7 @@ class IDirect3DSurface9(Unknown):
             out[..., 2] = (p & 31) * 255 // 31
             out[..., 3] = 255
             return out
-        elif f in (lib.D3DFMT_X1R5G5B5, lib.D3DFMT_A1R5G5B5):
+        if f in (lib.D3DFMT_X1R5G5B5, lib.D3DFMT_A1R5G5B5):
             p = px.astype(np.uint32)
             out = np.empty((self.height, self.width, 4), np.uint8)
             out[..., 0] = ((p >> 10) & 31) * 255 // 31
@@ -138,12 +141,8 @@ class IDirect3DSurface9(Unknown):
             out[..., 2] = (p & 31) * 255 // 31
             out[..., 3] = np.where((p >> 15) & 1, 255, 0) if f == lib.D3DFMT_A1R5G5B5 else 255
             return out
-        else:
-            raise invalid_call("to_rgba of a %s surface: only colour surfaces convert to RGBA"
-                               % format_name(f))
-        if f in (lib.D3DFMT_X8R8G8B8, lib.D3DFMT_X8B8G8R8):
-            out[..., 3] = 255
-        return out
+        raise invalid_call("to_rgba of a %s surface: only colour surfaces convert to RGBA"
+                           % format_name(f))
 
     def to_depth(self):
         """Depth values in [0, 1] as float64 (H, W) of a depth-stencil surface."""

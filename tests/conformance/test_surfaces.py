@@ -32,6 +32,28 @@ def test_lockrect_is_zero_copy(device):
     s.UnlockRect()
 
 
+@pytest.mark.parametrize("fmt,order,opaque", [
+    (D3DFMT_A8R8G8B8, [2, 1, 0, 3], False), (D3DFMT_X8R8G8B8, [2, 1, 0, 3], True),
+    (D3DFMT_A8B8G8R8, [0, 1, 2, 3], False), (D3DFMT_X8B8G8R8, [0, 1, 2, 3], True)])
+def test_to_rgba_32bit_formats(device, fmt, order, opaque):
+    # 37 pixels: rows padded to the 64-byte pitch; alpha kept except in the X8 formats
+    s = device.CreateOffscreenPlainSurface(37, 5, fmt, D3DPOOL_SYSTEMMEM)
+    lr = s.LockRect(None, 0)
+    lr.pBits[:] = np.random.default_rng(5).integers(0, 256, lr.pBits.shape, dtype=np.uint8)
+    want = lr.pBits[:, :37 * 4].reshape(5, 37, 4)[:, :, order].copy()
+    s.UnlockRect()
+    if opaque:
+        want[..., 3] = 255
+    got = s.to_rgba()
+    assert got.shape == (5, 37, 4) and got.dtype == np.uint8 and got.flags.c_contiguous
+    assert np.array_equal(got, want)
+
+
+def test_to_rgba_refuses_depth_surfaces(device):
+    with pytest.raises(D3DError):
+        device.GetDepthStencilSurface().to_rgba()
+
+
 @pytest.mark.parametrize("fmt,ext", [(D3DXIFF_PNG, "png"), (D3DXIFF_BMP, "bmp")])
 def test_save_surface(tmp_path, fmt, ext):
     dev = make_device(16, 8)

@@ -182,3 +182,26 @@ def test_two_threads_share_clears():
     one, two = render(1, clears_between_draws), render(2, clears_between_draws)
     assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])
     assert one[2]["threaded_fills"] == 0 and two[2]["threaded_fills"] >= 3
+
+
+def rgba_reference(px, fmt):
+    """RGBA bytes of an (H, W) uint32 A8R8G8B8 or X8R8G8B8 array, by byte indexing."""
+    b = px.view(np.uint8).reshape(px.shape[0], px.shape[1], 4)
+    out = b[:, :, [2, 1, 0, 3]].copy()
+    if fmt == D3DFMT_X8R8G8B8:
+        out[..., 3] = 255
+    return out
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_read_back_shared_after_shared_draws(threads):
+    # once draws are shared, to_rgba is too (at the split row of the frame's largest draw)
+    dev = make_device(320, 240)
+    dev._state.threads = threads
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0x00000000, 1.0, 0)
+    many_triangles(dev)
+    back = dev.GetBackBuffer(0, 0, 0)
+    raw = back.pixels().copy()
+    assert len(np.unique(raw)) > 1000            # a frame worth comparing
+    assert np.array_equal(back.to_rgba(), rgba_reference(raw, back.GetDesc().Format))
+    assert (dev.stats["threaded_readbacks"] > 0) == (threads == 2)
