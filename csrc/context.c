@@ -18,6 +18,7 @@ void d3d9emu_context_free(struct d3d9emu_context *c)
 {
     struct context *ctx = (struct context *)c;
     if (!ctx) return;
+    finish_draws(ctx);
     pool_free(ctx->pool);
     free(ctx->worker);
     if (ctx->lists) {

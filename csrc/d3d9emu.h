@@ -113,6 +113,7 @@ struct d3d9emu_stats {
     uint64_t busy_ns_worker;
     uint64_t threaded_fills;   /* Clear fills shared with the worker thread */
     uint64_t threaded_readbacks; /* to_rgba read-backs shared with the worker thread */
+    uint64_t deferred_draws;   /* shared draws that returned before the worker had finished */
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */
@@ -137,6 +138,9 @@ void d3d9emu_fill(struct d3d9emu_context *ctx, uint8_t *base, int32_t pitch, uin
 void d3d9emu_read_rgba(struct d3d9emu_context *ctx, const uint8_t *src, int32_t pitch, int32_t width,
                        int32_t height, uint32_t format, uint8_t *dst);
 HRESULT d3d9emu_draw(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw);
+/* Wait for the worker thread's part of the last draw (see draw.c): before reading or
+ * releasing a surface, or reading the counters. */
+void d3d9emu_finish(struct d3d9emu_context *ctx);
 HRESULT d3d9emu_process_vertices(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw,
                                  uint32_t count, struct d3d9emu_processed_vertex *out);
 

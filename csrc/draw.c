@@ -211,7 +211,7 @@ static void draw_survivors(struct context *ctx)
  * transformed twice, identically) and filters those triangles at once, while they are in
  * cache - one meeting fewer than run_chunk's, and no vertex read from the other core. */
 static void run_chunk_private(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first,
-                              uint32_t n)
+                              uint32_t n, int last)
 {
     struct shared_lists *L = ctx->lists;
     uint32_t p0, p1, lo, hi;
@@ -233,7 +233,7 @@ static void run_chunk_private(struct context *ctx, const struct d3d9emu_draw *dr
     t0 = now_seconds();
     draw_survivors(ctx);
     ctx->busy[PHASE_RASTER] += now_seconds() - t0;
-    pool_barrier(ctx->pool);
+    if (!last) pool_barrier(ctx->pool);
     if (ctx->tid == 0) ctx->stats.vertices += n;
 }
 
@@ -241,13 +241,15 @@ static void run_chunk_private(struct context *ctx, const struct d3d9emu_draw *dr
  * vertex ranges, run_chunk_private) each transforms its share of the vertices (split) and they
  * meet; for solid triangles each then filters its share of the triangles and they meet again;
  * both walk the survivors (or, for lines and points, every primitive) rasterizing their own
- * rows, and meet before the vertex buffers are reused. */
+ * rows, and meet before the vertex buffers are reused - except after the last chunk of a
+ * deferred draw (last && ctx->defer), which finish_draws() ends. */
 static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
-                      int split)
+                      int split, int last)
 {
     const int threaded = ctx->nthreads == 2;
+    last = last && ctx->defer;
     if (threaded && split && ctx->private_vertices) {
-        run_chunk_private(ctx, draw, first, n);
+        run_chunk_private(ctx, draw, first, n, last);
         return;
     }
     uint32_t k0 = 0, k1 = n;
@@ -282,7 +284,7 @@ static void run_chunk(struct context *ctx, const struct d3d9emu_draw *draw, uint
     }
     if (threaded) {
         ctx->busy[PHASE_RASTER] += now_seconds() - t0;
-        pool_barrier(ctx->pool);
+        if (!last) pool_barrier(ctx->pool);
     }
     if (ctx->tid == 0) ctx->stats.vertices += n;
 }
@@ -301,19 +303,13 @@ static void run_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint3
         for (uint32_t k = 0; k < draw->primitive_count; k += chunk) {
             sub.primitive_count = draw->primitive_count - k < chunk ? draw->primitive_count - k : chunk;
             sub.first_vertex = draw->first_vertex + k * per;
-            run_chunk(ctx, &sub, sub.first_vertex, (uint32_t)vertices_for(type, sub.primitive_count), split);
+            run_chunk(ctx, &sub, sub.first_vertex, (uint32_t)vertices_for(type, sub.primitive_count), split,
+                      draw->primitive_count - k <= chunk);
         }
     } else {
-        run_chunk(ctx, draw, first, n, split);
+        run_chunk(ctx, draw, first, n, split, 1);
     }
 }
-
-struct thread_job {
-    struct context *ctx;           /* the worker's copy */
-    const struct d3d9emu_draw *draw;
-    uint32_t first, n;
-    int split, vertices_done;
-};
 
 static void raster_only(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first)
 {
@@ -405,12 +401,17 @@ static void choose_private_vertices(struct context *ctx, const struct thread_job
     ctx->private_vertices = reserve_scratch(&ctx->worker_vs, job->n);
 }
 
-/* Start the worker on a copy of the context (tid 1); the caller continues as tid 0. */
-static int start_worker(struct context *ctx, struct thread_job *job)
+/* Start the worker on a copy of the context (tid 1); the caller continues as tid 0. The job
+ * and its draw are copied into the context: a deferred draw's worker outlives the call. */
+static int start_worker(struct context *ctx, const struct thread_job *proto)
 {
     if (!ctx->pool) ctx->pool = pool_new();
     if (!ctx->worker) ctx->worker = malloc(sizeof(*ctx->worker));
     if (!ctx->pool || !ctx->worker) return 0;
+    ctx->job_draw = *proto->draw;
+    ctx->job = *proto;
+    ctx->job.draw = &ctx->job_draw;
+    struct thread_job *job = &ctx->job;
     const uint32_t chunk = job->draw->index_size == 0 && job->draw->primitive_type != D3DPT_TRIANGLEFAN
                          ? THREADED_CHUNK_PRIMITIVES : job->draw->primitive_count;
     if (!reserve_lists(ctx, chunk < job->draw->primitive_count ? chunk : job->draw->primitive_count)) return 0;
@@ -423,6 +424,11 @@ static int start_worker(struct context *ctx, struct thread_job *job)
     split_by_rows(ctx);
     ctx->busy[PHASE_FRONT] = ctx->busy[PHASE_RASTER] = 0.0;
     ctx->tid = 0;
+    /* deferred when what the worker reads after the caller's return is its context copy, the
+     * scratches, the survivor lists and the draw's copy - not the caller's indices, which
+     * draw_primitives reads (an index buffer may be locked and rewritten after the call) */
+    ctx->defer = job->draw->index_size == 0 ||
+                 (job->split && !job->vertices_done && solid_triangles(ctx, job->draw));
     choose_private_vertices(ctx, job);
     ctx->list_vs[0] = ctx->vs;
     ctx->list_vs[1] = ctx->private_vertices ? ctx->worker_vs : ctx->vs;
@@ -442,6 +448,7 @@ static int start_worker(struct context *ctx, struct thread_job *job)
 
 static void join_worker(struct context *ctx)
 {
+    const double back = now_seconds();   /* before waiting: the wait is not time away */
     pool_wait(ctx->pool);
     const struct d3d9emu_stats *w = &ctx->worker->stats;
     struct d3d9emu_stats *s = &ctx->stats;
@@ -455,9 +462,44 @@ static void join_worker(struct context *ctx)
     const struct context *wk = ctx->worker;
     s->busy_ns_main += (uint64_t)((ctx->busy[PHASE_FRONT] + ctx->busy[PHASE_RASTER]) * 1e9);
     s->busy_ns_worker += (uint64_t)((wk->busy[PHASE_FRONT] + wk->busy[PHASE_RASTER]) * 1e9);
-    for (int p = 0; p < 2; p++) rebalance(&ctx->learned[ctx->size_class][p], ctx->share[p], ctx->busy[p], wk->busy[p]);
+    /* After a deferred draw the caller's thread was away (the application's own work, often
+     * the next draw's Python) while the worker drew its rows: that time counts as the
+     * caller's raster time, so the split learns to leave it to the worker - up to the
+     * worker's own raster time (a long absence says nothing about the split). */
+    double raster0 = ctx->busy[PHASE_RASTER];
+    if (ctx->pending) {
+        const double away = back - ctx->returned_at;
+        raster0 += away < wk->busy[PHASE_RASTER] ? away : wk->busy[PHASE_RASTER];
+        s->deferred_draws++;
+    }
+    rebalance(&ctx->learned[ctx->size_class][PHASE_FRONT], ctx->share[PHASE_FRONT], ctx->busy[PHASE_FRONT],
+              wk->busy[PHASE_FRONT]);
+    rebalance(&ctx->learned[ctx->size_class][PHASE_RASTER], ctx->share[PHASE_RASTER], raster0,
+              wk->busy[PHASE_RASTER]);
     ctx->nthreads = 1;
     ctx->tid = 0;
+    ctx->pending = ctx->defer = 0;
+}
+
+void finish_draws(struct context *ctx)
+{
+    if (ctx->pending) join_worker(ctx);
+}
+
+/* The caller's thread is done with a shared draw: return now if it may be deferred. */
+static void end_shared_draw(struct context *ctx)
+{
+    if (ctx->defer) {
+        ctx->pending = 1;
+        ctx->returned_at = now_seconds();
+    } else {
+        join_worker(ctx);
+    }
+}
+
+void d3d9emu_finish(struct d3d9emu_context *c)
+{
+    finish_draws((struct context *)c);
 }
 
 HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
@@ -465,6 +507,7 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     struct context *ctx = (struct context *)c;
     uint32_t first, n;
     if (draw->primitive_count == 0) return D3D_OK;
+    finish_draws(ctx);
     if (!ctx->state.target.color) return (HRESULT)D3DERR_INVALIDCALL;
     HRESULT hr = begin_draw(ctx, draw, &first, &n);
     if (hr != D3D_OK) return hr;
@@ -475,7 +518,7 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     struct thread_job job = {NULL, draw, first, n, 1, 0};
     if (threads && total >= THREAD_MIN_VERTICES && start_worker(ctx, &job)) {
         run_draw(ctx, draw, first, n, 1);
-        join_worker(ctx);
+        end_shared_draw(ctx);
         return D3D_OK;
     }
     if (threads && n < THREAD_MIN_VERTICES && (draw->index_size != 0 || draw->primitive_count <= CHUNK_PRIMITIVES)) {
@@ -489,7 +532,7 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
             if (start_worker(ctx, &job)) {
                 note_split(ctx, (uint64_t)area);
                 raster_only(ctx, draw, first);
-                join_worker(ctx);
+                end_shared_draw(ctx);
                 return D3D_OK;
             }
         }
@@ -506,6 +549,7 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     struct context *ctx = (struct context *)c;
     struct d3d9emu_draw d = *draw;
     uint32_t first, n;
+    finish_draws(ctx);
     d.primitive_type = D3DPT_POINTLIST;
     d.primitive_count = count;
     d.index_size = 0;

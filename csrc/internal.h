@@ -188,6 +188,15 @@ struct scratch {
     size_t cap;
 };
 
+struct context;
+/* A shared draw as the worker thread sees it (draw.c). */
+struct thread_job {
+    struct context *ctx;           /* the worker's copy */
+    const struct d3d9emu_draw *draw;
+    uint32_t first, n;
+    int split, vertices_done;
+};
+
 struct context {
     struct d3d9emu_state state;
     struct d3d9emu_stats stats;
@@ -224,7 +233,18 @@ struct context {
     struct scratch list_vs[2];
     int private_vertices;
     uint32_t vrange[2][2];        /* [lo, hi) local vertex range per thread, indexed draws */
+    /* A shared solid draw returns once the caller's thread has drawn its rows; the worker
+     * finishes its own rows meanwhile (it reads only the survivor lists, both scratches and
+     * its copy of this context by then). finish_draws() waits for it: every entry point that
+     * touches a surface, the scratch or the counters calls it first. The job and a copy of
+     * the draw live here, not on the caller's stack. */
+    int defer, pending;
+    double returned_at;           /* when the caller's thread returned from the pending draw */
+    struct thread_job job;
+    struct d3d9emu_draw job_draw;
 };
+
+void finish_draws(struct context *ctx);
 
 #define SHARE_UNIT 64
 /* The phases of a shared draw: vertices and triangle filtering; rasterization. */

@@ -59,6 +59,7 @@ void d3d9emu_fill(struct d3d9emu_context *c, uint8_t *base, int32_t pitch, uint3
                   int32_t y0, int32_t x1, int32_t y1, uint32_t value, uint32_t keep)
 {
     struct context *ctx = (struct context *)c;
+    finish_draws(ctx);
     ctx->clear_seen = 1;
     const int32_t s = shared_split(ctx, x0, y0, x1, y1);
     if (s >= 0) {
@@ -111,6 +112,7 @@ void d3d9emu_read_rgba(struct d3d9emu_context *c, const uint8_t *src, int32_t pi
                        int32_t height, uint32_t format, uint8_t *dst)
 {
     struct context *ctx = (struct context *)c;
+    if (ctx) finish_draws(ctx);
     const int swap_rb = format == D3DFMT_A8R8G8B8 || format == D3DFMT_X8R8G8B8;
     const uint32_t alpha = format == D3DFMT_X8R8G8B8 || format == D3DFMT_X8B8G8R8 ? 0xff000000u : 0;
     const int32_t s = shared_split(ctx, 0, 0, width, height);

@@ -6,8 +6,9 @@
  * order, each rasterizing only the rows it owns (thread 0 those above a split row chosen from
  * the triangles' estimated cost). A pixel is therefore written by one thread, in primitive
  * order, and frames are bit-identical to the single-threaded ones. Within a draw the threads
- * meet at a spinning barrier; between draws the worker polls for a while, then sleeps on a
- * condition variable.
+ * meet at a spinning barrier; most draws return once the caller's thread has drawn its rows,
+ * and the next call that needs the worker's rows waits for it (finish_draws, draw.c). Between
+ * draws the worker polls for a while, then sleeps on a condition variable.
  */
 #define _POSIX_C_SOURCE 200809L   /* clock_gettime, sched_yield under -std=c11 */
 #include <pthread.h>

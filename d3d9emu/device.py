@@ -185,7 +185,18 @@ class IDirect3DDevice9(Unknown):
         self._clip_planes = {}
         self._software_vp = bool(self._flags & lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING)
 
+    def _finish_draws(self):
+        """Wait for the worker thread's part of the last draw (csrc/draw.c)."""
+        lib.d3d9emu_finish(self._ctx)
+
+    def __del__(self):
+        # the worker may still be drawing into surfaces that go with this device
+        ctx = getattr(self, "_ctx", None)
+        if ctx is not None:
+            lib.d3d9emu_finish(ctx)
+
     def _bind_render_target(self, surf):
+        self._finish_draws()           # the worker may still write the old target
         t = self._state.target
         self._render_target = surf
         t.color = surf._cptr
@@ -201,6 +212,7 @@ class IDirect3DDevice9(Unknown):
         sc.right, sc.bottom = surf.width, surf.height
 
     def _bind_depth(self, surf):
+        self._finish_draws()
         t = self._state.target
         self._depth = surf
         if surf is None:
@@ -218,6 +230,7 @@ class IDirect3DDevice9(Unknown):
         """Recreate the swap chain and return every state to its default (ZENABLE again from
         EnableAutoDepthStencil, spec digest §4)."""
         self._check_alive()
+        self._finish_draws()           # before the old swap chain's surfaces are dropped
         self._create_swap_chain(pPresentationParameters)
         self._reset_state()
         return D3D_OK
@@ -287,6 +300,7 @@ class IDirect3DDevice9(Unknown):
     @property
     def stats(self):
         """Pipeline counters since creation (draws, triangles, fragments, ...) as a dict."""
+        self._finish_draws()
         s = self._stats
         return {name: getattr(s, name) for name, _ in ffi.typeof("struct d3d9emu_stats").fields}
 

@@ -60,10 +60,18 @@ class IDirect3DSurface9(Unknown):
         self.dtype = np.dtype(dtype)
         raw = np.zeros(self.height * self.pitch + 64, np.uint8)
         start = (-raw.ctypes.data) % 64
-        self._data = raw[start:start + self.height * self.pitch].reshape(self.height, self.pitch)
-        self._keep = ffi.from_buffer(self._data)
+        self._mem = raw[start:start + self.height * self.pitch].reshape(self.height, self.pitch)
+        self._keep = ffi.from_buffer(self._mem)
         self._cptr = ffi.cast("uint8_t *", self._keep)
         self._locked = False
+
+    @property
+    def _data(self):
+        """The pixel memory, once the device's worker thread has finished drawing into it (a
+        large draw returns before the worker has drawn its rows): every read and write of
+        the pixels from Python goes through here."""
+        self._device._finish_draws()
+        return self._mem
 
     @property
     def is_depth(self):

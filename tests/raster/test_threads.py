@@ -205,3 +205,52 @@ def test_read_back_shared_after_shared_draws(threads):
     assert len(np.unique(raw)) > 1000            # a frame worth comparing
     assert np.array_equal(back.to_rgba(), rgba_reference(raw, back.GetDesc().Format))
     assert (dev.stats["threaded_readbacks"] > 0) == (threads == 2)
+
+
+def test_deferred_draws_are_finished_before_any_read():
+    # a large solid draw returns once this thread has drawn its rows; the worker's rows must
+    # be complete before Python reads the pixels, the depth or the counters, or rebinds
+    # the target - each read below comes straight after such a draw
+    def frame(dev):
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+        many_triangles(dev)
+    one = render(1, many_triangles)
+    dev = make_device(320, 240)
+    dev._state.threads = 2
+    for _ in range(20):
+        frame(dev)
+        assert np.array_equal(dev.GetBackBuffer(0, 0, 0).pixels(), one[0])
+        frame(dev)
+        assert np.array_equal(dev.GetDepthStencilSurface().LockRect(None, 0).pBits.view(np.uint32)[:, :320],
+                              one[1])
+        dev.GetDepthStencilSurface().UnlockRect()
+        frame(dev)
+        assert np.array_equal(dev.GetBackBuffer(0, 0, 0).to_rgba(), rgba_reference(one[0], D3DFMT_A8R8G8B8))
+    s = dev.stats
+    assert s["deferred_draws"] > 0 and s["deferred_draws"] == s["threaded_draws"]
+    before = dev.stats["fragments"]
+    frame(dev)
+    assert dev.stats["fragments"] - before == one[2]["fragments"]
+
+
+def test_target_switched_straight_after_a_deferred_draw():
+    # switching targets waits for the worker (under tools/sanitize.sh a write into the dropped
+    # target would also be reported): each target gets its own whole frame
+    one = render(1, many_triangles)
+    dev = make_device(320, 240)
+    dev._state.threads = 2
+    first = dev.CreateRenderTarget(320, 240, D3DFMT_A8R8G8B8, D3DMULTISAMPLE_NONE, 0, False)
+    second = dev.CreateRenderTarget(320, 240, D3DFMT_A8R8G8B8, D3DMULTISAMPLE_NONE, 0, False)
+    dev.SetRenderTarget(0, first)
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    many_triangles(dev)
+    dev.SetRenderTarget(0, second)     # the draw into first is still running here
+    assert np.array_equal(first.pixels(), one[0])
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    many_triangles(dev)
+    dev.SetRenderTarget(0, first)      # and the draw into second here
+    del second                         # which nothing else holds
+    import gc
+    gc.collect()
+    assert np.array_equal(first.pixels(), one[0])
+    assert dev.stats["deferred_draws"] >= 2
