@@ -20,6 +20,7 @@ void d3d9emu_context_free(struct d3d9emu_context *c)
     if (!ctx) return;
     finish_draws(ctx);
     pool_free(ctx->pool);
+    queue_free(ctx);
     free(ctx->worker);
     if (ctx->lists) {
         free(ctx->lists->list[0]);

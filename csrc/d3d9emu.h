@@ -114,6 +114,8 @@ struct d3d9emu_stats {
     uint64_t threaded_fills;   /* Clear fills shared with the worker thread */
     uint64_t threaded_readbacks; /* to_rgba read-backs shared with the worker thread */
     uint64_t deferred_draws;   /* shared draws that returned before the worker had finished */
+    uint64_t queued_draws;     /* small draws rasterized whole by the worker (queue.c) */
+    uint64_t draws_beside_queue; /* small draws rasterized by the caller while the worker drew */
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */

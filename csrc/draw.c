@@ -101,6 +101,9 @@ static HRESULT begin_draw(struct context *ctx, const struct d3d9emu_draw *draw, 
 /* A draw is worth the second thread with this many vertices, or with fewer covering
  * THREAD_MIN_AREA pixels of bounding box. */
 #define THREAD_MIN_VERTICES 1024
+/* Draws with fewer triangles than this (and THREAD_MIN_VERTICES indices or more) go to the
+ * worker whole through queue.c instead of being shared row by row. */
+#define QUEUE_MAX_PRIMITIVES 4096
 
 static int solid_triangles(const struct context *ctx, const struct d3d9emu_draw *draw)
 {
@@ -484,6 +487,7 @@ static void join_worker(struct context *ctx)
 void finish_draws(struct context *ctx)
 {
     if (ctx->pending) join_worker(ctx);
+    queue_finish(ctx);
 }
 
 /* The caller's thread is done with a shared draw: return now if it may be deferred. */
@@ -507,7 +511,7 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     struct context *ctx = (struct context *)c;
     uint32_t first, n;
     if (draw->primitive_count == 0) return D3D_OK;
-    finish_draws(ctx);
+    if (ctx->pending) join_worker(ctx);     /* queued small draws may go on meanwhile */
     if (!ctx->state.target.color) return (HRESULT)D3DERR_INVALIDCALL;
     HRESULT hr = begin_draw(ctx, draw, &first, &n);
     if (hr != D3D_OK) return hr;
@@ -515,6 +519,11 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     ctx->stats.draws++;
     const int threads = want_threads(ctx);
     uint64_t total = vertices_for(draw->primitive_type, draw->primitive_count);
+    /* small meshes: drawn whole, by the worker or beside it (queue.c) */
+    if (threads && solid_triangles(ctx, draw) && total >= THREAD_MIN_VERTICES &&
+        draw->primitive_count < QUEUE_MAX_PRIMITIVES && queue_draw(ctx, draw, first, n, total))
+        return D3D_OK;
+    queue_finish(ctx);                      /* every other draw after the queued ones */
     struct thread_job job = {NULL, draw, first, n, 1, 0};
     if (threads && total >= THREAD_MIN_VERTICES && start_worker(ctx, &job)) {
         run_draw(ctx, draw, first, n, 1);

@@ -189,6 +189,7 @@ struct scratch {
 };
 
 struct context;
+struct raster_queue;
 /* A shared draw as the worker thread sees it (draw.c). */
 struct thread_job {
     struct context *ctx;           /* the worker's copy */
@@ -242,9 +243,16 @@ struct context {
     double returned_at;           /* when the caller's thread returned from the pending draw */
     struct thread_job job;
     struct d3d9emu_draw job_draw;
+    struct raster_queue *queue;   /* small draws for the worker (queue.c), made on first use */
 };
 
 void finish_draws(struct context *ctx);
+
+/* queue.c */
+int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
+               uint64_t nidx);
+void queue_finish(struct context *ctx);
+void queue_free(struct context *ctx);
 
 #define SHARE_UNIT 64
 /* The phases of a shared draw: vertices and triangle filtering; rasterization. */
@@ -291,6 +299,7 @@ struct pool *pool_new(void);
 void pool_free(struct pool *pool);
 void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg);
 void pool_wait(struct pool *pool);
+void spin_backoff(unsigned *spins);   /* one step of a wait loop: pause, later yield */
 void pool_barrier(struct pool *pool);
 int cpu_count(void);
 double now_seconds(void);

@@ -27,7 +27,7 @@ struct pool {
     void (*fn)(void *arg);
     void *arg;
     atomic_int seq;               /* incremented by each pool_post */
-    atomic_int done;
+    atomic_int done;              /* the seq of the last job the worker finished */
     atomic_int arrived;
     atomic_int generation;
 };
@@ -62,7 +62,8 @@ static void *worker_main(void *p)
         void *arg = pool->arg;
         pthread_mutex_unlock(&pool->mu);
         fn(arg);
-        atomic_store_explicit(&pool->done, 1, memory_order_release);
+        /* the job's own number: a job posted while this one ran is not done yet */
+        atomic_store_explicit(&pool->done, last, memory_order_release);
     }
 }
 
@@ -99,7 +100,6 @@ void pool_post(struct pool *pool, void (*fn)(void *arg), void *arg)
     pthread_mutex_lock(&pool->mu);
     pool->fn = fn;
     pool->arg = arg;
-    atomic_store(&pool->done, 0);
     atomic_fetch_add_explicit(&pool->seq, 1, memory_order_release);
     pthread_cond_signal(&pool->cv);
     pthread_mutex_unlock(&pool->mu);
@@ -118,10 +118,16 @@ static inline void backoff(unsigned *spins)
     }
 }
 
+void spin_backoff(unsigned *spins)
+{
+    backoff(spins);
+}
+
 void pool_wait(struct pool *pool)
 {
     unsigned spins = 0;
-    while (!atomic_load_explicit(&pool->done, memory_order_acquire)) backoff(&spins);
+    const int seq = atomic_load_explicit(&pool->seq, memory_order_relaxed);   /* posted by this thread */
+    while (atomic_load_explicit(&pool->done, memory_order_acquire) != seq) backoff(&spins);
 }
 
 /* Two-party barrier: the second to arrive starts the next generation. */

@@ -144,9 +144,10 @@ def test_two_threads_bit_identical(scene):
 
 def band_of_triangles(y_lo, y_hi):
     # all the work in a few rows: the cost split lands at (or next to) an edge of the screen
+    # (5,000 triangles: a draw shared row by row, not queued whole)
     def scene(dev):
         rng = np.random.default_rng(5)
-        n = 3000
+        n = 5000
         c = rng.uniform([0, y_lo], [320, y_hi], (n, 2))
         pts = c[:, None, :] + rng.uniform(-4, 4, (n, 3, 2))
         # every 100th reaches past the guard band, within the same rows: clipped
@@ -163,7 +164,7 @@ def test_two_threads_work_in_few_rows(rows):
     assert one[2]["fragments"] == two[2]["fragments"] and two[2]["threaded_draws"] > 0
     for counter in ("triangles", "triangles_clipped", "triangles_rasterized"):
         assert one[2][counter] == two[2][counter]
-    assert one[2]["triangles_clipped"] >= 30
+    assert one[2]["triangles_clipped"] >= 50
 
 
 def clears_between_draws(dev):
