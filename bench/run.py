@@ -1,6 +1,6 @@
 """d3d9emu benchmarks (not tests): one JSON line per scene and configuration.
 
-A frame is Clear + draws + EndScene + a copy of the back buffer to numpy. Times are medians
+A frame is Clear + draws + EndScene + the back buffer read into numpy (to_rgba). Times are medians
 over repeated frames in this process; compare configurations by the ratios of one run, since
 the machines are shared and noisy.
 
