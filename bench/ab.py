@@ -20,12 +20,11 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def child(tree, scene, threads, batch):
-    """Render batches of the scene's frames on request: one line in, one median (ms) out."""
-    sys.path[:0] = [tree, os.path.join(tree, "bench")]
-    import run
+def capture_frame(run, scene, threads):
+    """The frame function of bench/run.py's scene (`run`: that module, of whichever tree), on a
+    device with the given rasterizer thread count, warmed up."""
     frames = []
-    make_device = run.make_device
+    make_device, timed = run.make_device, run.timed
 
     def make_device_threads(*a, **k):
         dev = make_device(*a, **k)
@@ -33,17 +32,44 @@ def child(tree, scene, threads, batch):
         return dev
     run.make_device = make_device_threads
     run.timed = lambda frame, repeats, warmup=2: (frames.append(frame), 1.0)[1]
-    run.SCENES[scene](1)
-    frame = frames[0]
+    try:
+        run.SCENES[scene](1)
+    finally:
+        run.make_device, run.timed = make_device, timed
     for _ in range(20):                  # warm caches and the learned thread split
+        frames[0]()
+    return frames[0]
+
+
+def batch_median(frame, batch):
+    times = []
+    for _ in range(batch):
+        t0 = time.perf_counter()
         frame()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e3
+
+
+def alternate(turn_a, turn_b, pairs):
+    """Batch times (ms) of A and B taking turns (A B, B A, ...), and the quartiles of the
+    ratios of adjacent batches, B over A."""
+    a, b = [], []
+    for i in range(pairs):
+        for turn, out in ((turn_a, a), (turn_b, b)) if i % 2 == 0 else ((turn_b, b), (turn_a, a)):
+            time.sleep(0.003)            # the other's worker thread goes back to polling
+            out.append(turn())
+    ratios = sorted(y / x for x, y in zip(a, b))
+    q = len(ratios) // 4
+    return a, b, (ratios[q], statistics.median(ratios), ratios[-q - 1])
+
+
+def child(tree, scene, threads, batch):
+    """Render batches of the scene's frames on request: one line in, one median (ms) out."""
+    sys.path[:0] = [tree, os.path.join(tree, "bench")]
+    import run
+    frame = capture_frame(run, scene, threads)
     for _ in sys.stdin:
-        times = []
-        for _ in range(batch):
-            t0 = time.perf_counter()
-            frame()
-            times.append(time.perf_counter() - t0)
-        print("%.6f" % (statistics.median(times) * 1e3), flush=True)
+        print("%.6f" % batch_median(frame, batch), flush=True)
 
 
 def main():
@@ -69,23 +95,18 @@ def main():
                                args.scene, str(th), str(args.batch)],
                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
              for tree, th in ((args.a, ta), (args.b, tb))]
-    results = ([], [])
-    for i in range(args.pairs):
-        for k in ((0, 1) if i % 2 == 0 else (1, 0)):
-            time.sleep(0.003)            # the other's worker thread goes back to polling
-            procs[k].stdin.write("go\n")
-            procs[k].stdin.flush()
-            results[k].append(float(procs[k].stdout.readline()))
+
+    def turn(proc):
+        proc.stdin.write("go\n")
+        proc.stdin.flush()
+        return float(proc.stdout.readline())
+    a, b, (q1, med, q3) = alternate(lambda: turn(procs[0]), lambda: turn(procs[1]), args.pairs)
     for proc in procs:
         proc.stdin.close()
         proc.wait()
-    a, b = results
-    ratios = sorted(y / x for x, y in zip(a, b))
-    q = len(ratios) // 4
     print("%s  A %s (%d threads) %.3f ms  B %s (%d threads) %.3f ms  B/A %.3f (quartiles %.3f %.3f)  "
           "A/B %.3f" % (args.scene, args.a, ta, statistics.median(a), args.b, tb, statistics.median(b),
-                        statistics.median(ratios), ratios[q], ratios[-q - 1],
-                        statistics.median(x / y for x, y in zip(a, b))))
+                        med, q1, q3, 1.0 / med))
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ def _median_line(group):
     return ordered[(len(ordered) - 1) // 2]
 
 
-def write_report(lines, accuracy=None):
+def write_report(lines, accuracy=None, speedups=()):
     groups = {}
     for line in lines:
         groups.setdefault(_key(line), {}).setdefault(line["threads"], []).append(line)
@@ -64,6 +64,16 @@ def write_report(lines, accuracy=None):
         out.append("| %s | %s%s | %s | %s | %s |" % (key, unit, (" (" + detail + ")") if detail else "",
                                                      a if a is not None else "", b if b is not None else "",
                                                      speed))
+    if speedups:
+        out += ["", "## Two threads, interleaved", "",
+                "One device per thread count in one process, batches of %d frames taking turns "
+                "(%d pairs); the speed-up is the median of the adjacent batches' time ratios, with "
+                "its quartiles (`bench/ab.py` measures the same way across builds)."
+                % (speedups[0]["batch"], speedups[0]["interleaved_pairs"]), "",
+                "| scene | 1 thread ms | 2 threads ms | 2 vs 1 | quartiles |", "|---|---:|---:|---:|---|"]
+        for sp in speedups:
+            out.append("| %s | %s | %s | %.2fx | %.2f-%.2f |" % (sp["scene"], sp["frame_ms_1"], sp["frame_ms_2"],
+                                                               sp["speedup"], *sp["speedup_quartiles"]))
     if accuracy:
         out += ["", accuracy]
     with open(os.path.join(HERE, "REPORT.md"), "w") as f:

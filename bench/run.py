@@ -377,6 +377,24 @@ def run_scenes(names, repeats, threads):
             yield line
 
 
+# The scenes whose two-thread speed-up the report also measures interleaved (a target each).
+INTERLEAVED = ("point_light", "fill")
+
+
+def interleaved_speedup(name, pairs=30, batch=10):
+    """The two-thread speed-up of a scene measured as bench/ab.py measures two builds: one
+    device per thread count in this process, batches of frames taking turns, the median and
+    quartiles of the ratios of adjacent batches (steadier on a machine whose speed drifts
+    than whole runs one after the other)."""
+    from ab import alternate, batch_median, capture_frame
+    this = sys.modules[__name__]
+    one, two = capture_frame(this, name, 1), capture_frame(this, name, 2)
+    a, b, (q1, med, q3) = alternate(lambda: batch_median(one, batch), lambda: batch_median(two, batch), pairs)
+    return {"scene": name, "interleaved_pairs": pairs, "batch": batch,
+            "frame_ms_1": round(statistics.median(a), 3), "frame_ms_2": round(statistics.median(b), 3),
+            "speedup": round(1.0 / med, 3), "speedup_quartiles": [round(1.0 / q3, 3), round(1.0 / q1, 3)]}
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenes", nargs="*", default=list(SCENES))
@@ -400,12 +418,13 @@ def main(argv=None):
     if args.report:
         import speed_error
         from report import write_report
+        speedups = [interleaved_speedup(name) for name in INTERLEAVED if name in args.scenes]
         config_lines = speed_error.configurations()
         sweep_lines = speed_error.sweep()
-        for line in config_lines + sweep_lines:
+        for line in speedups + config_lines + sweep_lines:
             print(json.dumps(line), flush=True)
         speed_error.plot(sweep_lines, os.path.join(HERE, "speed_error.png"))
-        write_report(lines, speed_error.markdown(config_lines, sweep_lines))
+        write_report(lines, speed_error.markdown(config_lines, sweep_lines), speedups)
 
 
 if __name__ == "__main__":

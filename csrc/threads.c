@@ -1,6 +1,7 @@
-/* threads.c - one worker thread beside the caller's, for large draws.
+/* threads.c - one worker thread beside the caller's.
  *
- * Both threads run the same sequence of phases for a draw (draw.c): each transforms its share
+ * Small meshes go to the worker whole, through a queue (queue.c). For large draws both
+ * threads run the same sequence of phases (draw.c): each transforms its share
  * of the vertices (for ordered meshes, the vertices its own share of the triangles uses, into
  * its own scratch) and filters its share of the triangles, then both walk the survivors in
  * order, each rasterizing only the rows it owns (thread 0 those above a split row chosen from
