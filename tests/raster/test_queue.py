@@ -130,3 +130,54 @@ def test_queued_draws_keep_the_data_of_the_call():
     assert two[2]["queued_draws"] > 0
     for counter in COUNTERS:
         assert one[2][counter] == two[2][counter], counter
+
+
+def random_scene(seed):
+    """Meshes queued whole, boxes too small to queue, a wireframe torus and a large grid shared
+    by rows, in random order and places, blended (the order shows in every overlap)."""
+    def scene(dev):
+        rng = np.random.default_rng(seed)
+        camera(dev, eye=(0, 0, -30), zenable=bool(seed % 2))   # spread out: often apart
+        # lit per pixel, the rasterization outlasts the vertex stage: the queue fills up and
+        # the calling thread draws some meshes beside it
+        dev.SetRenderState(D3DRS_SHADEMODE, D3DSHADE_PHONG if seed % 3 else D3DSHADE_GOURAUD)
+        dev.SetRenderState(D3DRS_ALPHABLENDENABLE, TRUE)
+        dev.SetRenderState(D3DRS_SRCBLEND, D3DBLEND_SRCALPHA)
+        dev.SetRenderState(D3DRS_DESTBLEND, D3DBLEND_INVSRCALPHA)
+        meshes = [D3DXCreateSphere(dev, 1, 20, 20), D3DXCreateCylinder(dev, 0.5, 1, 2, 16, 12),
+                  D3DXCreateTorus(dev, 0.3, 1, 16, 24), D3DXCreateBox(dev, 1, 1, 1)]
+        big = grid_indices(80)
+        xs = np.linspace(-12, 12, 80, dtype=np.float32)
+        gx, gy = np.meshgrid(xs, xs)
+        verts = np.zeros((80 * 80, 6), np.float32)
+        verts[:, 0], verts[:, 1], verts[:, 2], verts[:, 5] = gx.ravel(), gy.ravel() * 0.7, 3.0, -1.0
+        m = D3DMATERIAL9()
+        for k in range(60):
+            m.Diffuse = m.Ambient = D3DXCOLOR(*rng.uniform(0.1, 1, 3), rng.uniform(0.3, 0.9))
+            dev.SetMaterial(m)
+            x, y, z = rng.uniform([-15, -10, -4], [15, 10, 4])
+            dev.SetTransform(D3DTS_WORLD, D3DXMatrixRotationY(None, rng.uniform(0, 6)) *
+                             D3DXMatrixTranslation(None, x, y, z))
+            kind = rng.integers(0, 24)           # mostly queued meshes, in runs
+            if kind == 23:
+                dev.SetTransform(D3DTS_WORLD, D3DXMatrixIdentity(None))
+                dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+                dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, len(verts), len(big), big,
+                                           D3DFMT_INDEX16, verts, 24)
+            elif kind == 22:
+                dev.SetRenderState(D3DRS_FILLMODE, D3DFILL_WIREFRAME)
+                meshes[2].DrawSubset(0)
+                dev.SetRenderState(D3DRS_FILLMODE, D3DFILL_SOLID)
+            else:
+                meshes[kind % 3 if kind < 21 else 3].DrawSubset(0)
+    return scene
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_mixed_draws_bit_identical(seed):
+    scene = random_scene(seed)
+    one, two = render(1, scene), render(2, scene)
+    assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])
+    for counter in COUNTERS:
+        assert one[2][counter] == two[2][counter], counter
+    assert two[2]["queued_draws"] > 0 and two[2]["threaded_draws"] > 0
