@@ -453,15 +453,8 @@ static void join_worker(struct context *ctx)
 {
     const double back = now_seconds();   /* before waiting: the wait is not time away */
     pool_wait(ctx->pool);
-    const struct d3d9emu_stats *w = &ctx->worker->stats;
     struct d3d9emu_stats *s = &ctx->stats;
-    s->triangles += w->triangles;
-    s->triangles_clipped += w->triangles_clipped;
-    s->triangles_rasterized += w->triangles_rasterized;
-    s->fragments += w->fragments;
-    s->fast_spans += w->fast_spans;
-    s->generic_spans += w->generic_spans;
-    s->vertices += w->vertices;
+    add_thread_stats(s, &ctx->worker->stats);
     const struct context *wk = ctx->worker;
     s->busy_ns_main += (uint64_t)((ctx->busy[PHASE_FRONT] + ctx->busy[PHASE_RASTER]) * 1e9);
     s->busy_ns_worker += (uint64_t)((wk->busy[PHASE_FRONT] + wk->busy[PHASE_RASTER]) * 1e9);

@@ -248,6 +248,19 @@ struct context {
 
 void finish_draws(struct context *ctx);
 
+/* Add the pipeline counters another thread's context gathered (vertices too: a thread that
+ * transformed vertices counted them). */
+static inline void add_thread_stats(struct d3d9emu_stats *s, const struct d3d9emu_stats *w)
+{
+    s->vertices += w->vertices;
+    s->triangles += w->triangles;
+    s->triangles_clipped += w->triangles_clipped;
+    s->triangles_rasterized += w->triangles_rasterized;
+    s->fragments += w->fragments;
+    s->fast_spans += w->fast_spans;
+    s->generic_spans += w->generic_spans;
+}
+
 /* queue.c */
 int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
                uint64_t nidx);

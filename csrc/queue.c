@@ -36,16 +36,6 @@ struct raster_queue {
     struct d3d9emu_stats stats;   /* the worker's counters, added to the context's at finish */
 };
 
-static void add_stats(struct d3d9emu_stats *s, const struct d3d9emu_stats *w)
-{
-    s->triangles += w->triangles;
-    s->triangles_clipped += w->triangles_clipped;
-    s->triangles_rasterized += w->triangles_rasterized;
-    s->fragments += w->fragments;
-    s->fast_spans += w->fast_spans;
-    s->generic_spans += w->generic_spans;
-}
-
 /* The worker's job: draw queued jobs until none is left. The caller posts it whenever it
  * queues a job and no drain is posted or running (draining, taken with an exchange by both). */
 static void drain(void *arg)
@@ -62,7 +52,7 @@ static void drain(void *arg)
         }
         struct raster_job *job = q->slot[t % QUEUE_SLOTS];
         draw_primitives(&job->ctx, &job->draw, job->first);
-        add_stats(&q->stats, &job->ctx.stats);
+        add_thread_stats(&q->stats, &job->ctx.stats);
         atomic_store_explicit(&q->tail, t + 1, memory_order_release);
     }
 }
@@ -169,7 +159,7 @@ void queue_finish(struct context *ctx)
     unsigned spins = 0;
     while (atomic_load_explicit(&q->tail, memory_order_acquire) != h) spin_backoff(&spins);
     pool_wait(ctx->pool);          /* the drain has returned: its counters are final */
-    add_stats(&ctx->stats, &q->stats);
+    add_thread_stats(&ctx->stats, &q->stats);
     memset(&q->stats, 0, sizeof(q->stats));
 }
 

@@ -22,6 +22,16 @@ def make_device(width=64, height=64, fmt=D3DFMT_A8R8G8B8, depth=D3DFMT_D24S8,
     return d3d.CreateDevice(D3DADAPTER_DEFAULT, devtype, None, D3DCREATE_HARDWARE_VERTEXPROCESSING, pp)
 
 
+def render_with_threads(threads, scene, width=320, height=240):
+    """Clear, scene(dev) on a device with the given rasterizer thread count; the colour and
+    depth pixels (copies) and the counters."""
+    dev = make_device(width, height)
+    dev._state.threads = threads
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    scene(dev)
+    return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy(), dev.stats
+
+
 def tl_vertices(points, colors=0xFFFFFFFF, z=0.5, rhw=1.0):
     """Pre-transformed vertices: points is a sequence of (x, y) or (x, y, z[, rhw])."""
     pts = np.asarray(points, np.float64)

@@ -4,7 +4,7 @@ counters are those of one thread, whatever the order the draws were rasterized i
 import numpy as np
 import pytest
 
-from helpers import make_device
+from helpers import render_with_threads as render
 from d3d9emu import *
 
 COUNTERS = ("fragments", "triangles", "triangles_clipped", "triangles_rasterized", "vertices", "draws")
@@ -36,14 +36,6 @@ def spheres(positions, zenable=True, eye=(0, 0, -20)):
             dev.SetTransform(D3DTS_WORLD, D3DXMatrixTranslation(None, *p))
             sph.DrawSubset(0)
     return scene
-
-
-def render(threads, scene):
-    dev = make_device(320, 240)
-    dev._state.threads = threads
-    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
-    scene(dev)
-    return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy(), dev.stats
 
 
 APART = [(x, y, 0) for y in (-4, 0, 4) for x in (-9, -3, 3, 9)]         # no two boxes meet

@@ -6,16 +6,8 @@ import sys
 import numpy as np
 import pytest
 
-from helpers import TL_DTYPE, make_device
+from helpers import TL_DTYPE, make_device, render_with_threads as render
 from d3d9emu import *
-
-
-def render(threads, scene):
-    dev = make_device(320, 240)
-    dev._state.threads = threads
-    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
-    scene(dev)
-    return dev.GetBackBuffer(0, 0, 0).pixels().copy(), dev.GetDepthStencilSurface().pixels().copy(), dev.stats
 
 
 def big_quads(dev):
