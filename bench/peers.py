@@ -451,23 +451,8 @@ def paired_worker(peer, scene, threads, repeats, budget):
         draw()
         finish()
         g.read_frame()
-    captured = []
-    make_device, timed = run.make_device, run.timed
-
-    def make_device_threads(*a, **k):
-        dev = make_device(*a, **k)
-        dev.set_threads(threads)
-        return dev
-
-    def capture(frame, repeats, warmup=2):
-        captured.append(frame)
-        return 1.0
-    run.make_device, run.timed = make_device_threads, capture
-    try:
-        run.SCENES[scene](1)
-    finally:
-        run.make_device, run.timed = make_device, timed
-    emu_frame = captured[0]
+    from ab import capture_frame
+    emu_frame = capture_frame(run, scene, threads)
     pc = time.perf_counter
     t0 = pc()
     for _ in range(run.WARMUP):
