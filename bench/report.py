@@ -47,7 +47,7 @@ def write_report(lines, accuracy=None, speedups=()):
         ref = one or two
         metric, _, unit = _value(ref)
         extras = {k: v for k, v in ref.items() if k in ("mpix_per_s", "mtri_per_s", "python_us_per_draw",
-                                                         "c_us_per_draw")}
+                                                         "c_us_per_draw", "us_per_draw_default_threads")}
         if metric is None:
             continue
         a = one[metric] if one else None

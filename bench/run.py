@@ -267,6 +267,10 @@ def scene_draw_overhead(repeats):
             dev.SetMaterial(m)
             box.DrawSubset(0)
     t_api = timed(api, repeats)
+    threads = dev._state.threads
+    dev.set_threads(0)                      # what a program gets that never chooses
+    t_default = timed(api, repeats)
+    dev.set_threads(threads)
     from d3d9emu._ffi import lib as _lib
     box.DrawSubset(0)                       # leaves the box's declaration, stream and indices bound
     ctx, desc = dev._ctx, dev._desc
@@ -280,7 +284,8 @@ def scene_draw_overhead(repeats):
     t_c = timed(c_only, repeats)
     return {"scene": "draw_overhead", "draws": 1000, "us_per_draw": round(t_api / 1000 * 1e6, 2),
             "c_us_per_draw": round(t_c / 1000 * 1e6, 2),
-            "python_us_per_draw": round((t_api - t_c) / 1000 * 1e6, 2)}
+            "python_us_per_draw": round((t_api - t_c) / 1000 * 1e6, 2),
+            "us_per_draw_default_threads": round(t_default / 1000 * 1e6, 2)}
 
 
 def scene_lit_vertices(repeats):
