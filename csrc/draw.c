@@ -512,12 +512,29 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     ctx->stats.draws++;
     const int threads = want_threads(ctx);
     uint64_t total = vertices_for(draw->primitive_type, draw->primitive_count);
+    struct thread_job job = {NULL, draw, first, n, 1, 0};
     /* small meshes: drawn whole, by the worker or beside it (queue.c) */
     if (threads && solid_triangles(ctx, draw) && total >= THREAD_MIN_VERTICES &&
-        draw->primitive_count < QUEUE_MAX_PRIMITIVES && queue_draw(ctx, draw, first, n, total))
-        return D3D_OK;
+        draw->primitive_count < QUEUE_MAX_PRIMITIVES) {
+        double area;
+        const int queued = queue_draw(ctx, draw, first, n, total, &area);
+        if (queued == QUEUE_DONE) return D3D_OK;
+        if (queued == QUEUE_LARGE) {
+            /* transformed, but large on screen: after the queued draws, both threads
+             * rasterize it, each its rows */
+            queue_finish(ctx);
+            job.vertices_done = 1;
+            if (start_worker(ctx, &job)) {
+                note_split(ctx, (uint64_t)area);
+                raster_only(ctx, draw, first);
+                end_shared_draw(ctx);
+            } else {
+                draw_primitives(ctx, draw, first);
+            }
+            return D3D_OK;
+        }
+    }
     queue_finish(ctx);                      /* every other draw after the queued ones */
-    struct thread_job job = {NULL, draw, first, n, 1, 0};
     if (threads && total >= THREAD_MIN_VERTICES && start_worker(ctx, &job)) {
         run_draw(ctx, draw, first, n, 1);
         end_shared_draw(ctx);

@@ -261,9 +261,12 @@ static inline void add_thread_stats(struct d3d9emu_stats *s, const struct d3d9em
     s->generic_spans += w->generic_spans;
 }
 
-/* queue.c */
+/* queue.c: queue_draw transforms a small solid draw's vertices and queues or rasterizes it
+ * (QUEUE_DONE); or leaves them in ctx->vs for the rows to be shared (QUEUE_LARGE, *area its
+ * screen box's); QUEUE_NOT: out of memory, nothing done. */
+enum { QUEUE_NOT, QUEUE_DONE, QUEUE_LARGE };
 int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
-               uint64_t nidx);
+               uint64_t nidx, double *area);
 void queue_finish(struct context *ctx);
 void queue_free(struct context *ctx);
 

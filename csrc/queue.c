@@ -96,21 +96,21 @@ static void screen_box(const struct context *ctx, uint32_t n, struct raster_job 
 }
 
 int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t first, uint32_t n,
-               uint64_t nidx)
+               uint64_t nidx, double *area)
 {
     struct raster_queue *q = get_queue(ctx);
-    if (!q) return 0;
+    if (!q) return QUEUE_NOT;
     const uint32_t h = atomic_load_explicit(&q->head, memory_order_relaxed);
     unsigned spins = 0;
     while (h - atomic_load_explicit(&q->tail, memory_order_acquire) >= QUEUE_SLOTS) spin_backoff(&spins);
     struct raster_job **slot = &q->slot[h % QUEUE_SLOTS];
     if (!*slot) *slot = calloc(1, sizeof(**slot));
     struct raster_job *job = *slot;
-    if (!job || !reserve_scratch(&job->vs, n)) return 0;
+    if (!job || !reserve_scratch(&job->vs, n)) return QUEUE_NOT;
     const size_t bytes = (size_t)nidx * draw->index_size;
     if (bytes > job->index_bytes) {
         void *p = realloc(job->indices, bytes);
-        if (!p) return 0;
+        if (!p) return QUEUE_NOT;
         job->indices = p;
         job->index_bytes = bytes;
     }
@@ -122,6 +122,17 @@ int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t fi
     ctx->vs = own;
     ctx->stats.vertices += n;
     screen_box(ctx, n, job);
+    /* a mesh this large on screen rasterizes faster shared by rows (draw.c): its vertices
+     * become the draw's */
+    const struct derived *d = &ctx->d;
+    const int bx0 = job->x0 > d->rx0 ? job->x0 : d->rx0, bx1 = job->x1 < d->rx1 ? job->x1 : d->rx1;
+    const int by0 = job->y0 > d->ry0 ? job->y0 : d->ry0, by1 = job->y1 < d->ry1 ? job->y1 : d->ry1;
+    *area = bx1 > bx0 && by1 > by0 ? (double)(bx1 - bx0) * (double)(by1 - by0) : 0.0;
+    if (*area >= THREAD_MIN_AREA) {
+        ctx->vs = job->vs;
+        job->vs = own;
+        return QUEUE_LARGE;
+    }
     job->draw = *draw;
     if (bytes) {
         memcpy(job->indices, draw->indices, bytes);
@@ -138,7 +149,7 @@ int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t fi
         draw_primitives(ctx, &job->draw, first);
         ctx->vs = own;
         ctx->stats.draws_beside_queue++;
-        return 1;
+        return QUEUE_DONE;
     }
     memcpy(&job->ctx, ctx, sizeof(*ctx));
     job->ctx.vs = job->vs;
@@ -148,7 +159,7 @@ int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t fi
     atomic_store_explicit(&q->head, h + 1, memory_order_release);
     if (!atomic_exchange(&q->draining, 1)) pool_post(ctx->pool, drain, q);
     ctx->stats.queued_draws++;
-    return 1;
+    return QUEUE_DONE;
 }
 
 void queue_finish(struct context *ctx)

@@ -57,9 +57,23 @@ def test_queued_draws_bit_identical(positions, zenable, beside):
     for counter in COUNTERS:
         assert one[2][counter] == two[2][counter], counter
     assert one[2]["queued_draws"] == 0 and two[2]["queued_draws"] > 0
-    assert two[2]["queued_draws"] + two[2]["draws_beside_queue"] == len(positions)
+    # each sphere queued, drawn beside the queue, or (its box large: cut by the near plane)
+    # shared by rows
+    assert (two[2]["queued_draws"] + two[2]["draws_beside_queue"] + two[2]["threaded_draws"] ==
+            len(positions))
     if beside is not None:
         assert (two[2]["draws_beside_queue"] > 0) == beside
+
+
+def test_large_mesh_shared_by_rows():
+    # a sphere filling the screen: one thread would rasterize it alone from the queue, so
+    # both share its rows instead (its vertices transformed once)
+    scene = spheres([(0, 0, -18.4), (8, 5, 0), (0.1, 0, -18.4)])
+    one, two = render(1, scene), render(2, scene)
+    assert np.array_equal(one[0], two[0]) and np.array_equal(one[1], two[1])
+    for counter in COUNTERS:
+        assert one[2][counter] == two[2][counter], counter
+    assert two[2]["threaded_draws"] == 2 and two[2]["queued_draws"] + two[2]["draws_beside_queue"] == 1
 
 
 def test_queued_draws_near_plane_cut():
