@@ -10,7 +10,9 @@
  * has a job waiting and the draw's screen box meets none of the queued ones - rasterizes it
  * itself, at once. Draws that share no pixel may be drawn in any order; the others keep
  * theirs. Each job carries a copy of the context (derived state, target, span functions) and
- * its own vertex scratch, so the caller can go on changing state meanwhile.
+ * its own vertex scratch, so the caller can go on changing state meanwhile. A mesh large on
+ * screen (a box of THREAD_MIN_AREA pixels) is handed back, transformed, for both threads to
+ * rasterize by rows (draw.c).
  */
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -156,7 +158,9 @@ int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t fi
     job->ctx.nthreads = 1;
     job->ctx.tid = 0;
     memset(&job->ctx.stats, 0, sizeof(job->ctx.stats));
-    atomic_store_explicit(&q->head, h + 1, memory_order_release);
+    /* sequentially consistent, like drain's store of draining and load of head: then
+     * either the drain sees this job or this exchange sees the drain gone */
+    atomic_store(&q->head, h + 1);
     if (!atomic_exchange(&q->draining, 1)) pool_post(ctx->pool, drain, q);
     ctx->stats.queued_draws++;
     return QUEUE_DONE;
