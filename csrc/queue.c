@@ -135,24 +135,24 @@ int queue_draw(struct context *ctx, const struct d3d9emu_draw *draw, uint32_t fi
         job->vs = own;
         return QUEUE_LARGE;
     }
+    /* the worker has a job waiting behind the one it draws: draw this one here, if no queued
+     * draw can touch its pixels (the application's indices are still valid: this is its call) */
+    const uint32_t t = atomic_load_explicit(&q->tail, memory_order_acquire);
+    int here = h - t >= 2;
+    for (uint32_t k = t; here && k != h; k++) here = disjoint(job, q->slot[k % QUEUE_SLOTS]);
+    if (here) {
+        ctx->vs = job->vs;
+        draw_primitives(ctx, draw, first);
+        ctx->vs = own;
+        ctx->stats.draws_beside_queue++;
+        return QUEUE_DONE;
+    }
     job->draw = *draw;
     if (bytes) {
         memcpy(job->indices, draw->indices, bytes);
         job->draw.indices = job->indices;
     }
     job->first = first;
-    /* the worker has a job waiting behind the one it draws: draw this one here, if no queued
-     * draw can touch its pixels */
-    const uint32_t t = atomic_load_explicit(&q->tail, memory_order_acquire);
-    int here = h - t >= 2;
-    for (uint32_t k = t; here && k != h; k++) here = disjoint(job, q->slot[k % QUEUE_SLOTS]);
-    if (here) {
-        ctx->vs = job->vs;
-        draw_primitives(ctx, &job->draw, first);
-        ctx->vs = own;
-        ctx->stats.draws_beside_queue++;
-        return QUEUE_DONE;
-    }
     memcpy(&job->ctx, ctx, sizeof(*ctx));
     job->ctx.vs = job->vs;
     job->ctx.nthreads = 1;

@@ -123,7 +123,6 @@ class IDirect3DSurface9(Unknown):
     def to_rgba(self):
         """An (H, W, 4) uint8 RGBA copy of a colour surface (X8 formats read alpha as 255)."""
         self._check_alive()
-        px = self.pixels()
         f = self.format
         if f in (lib.D3DFMT_A8R8G8B8, lib.D3DFMT_X8R8G8B8, lib.D3DFMT_A8B8G8R8, lib.D3DFMT_X8B8G8R8):
             # in C, shared with the device's worker thread when it has one (a numpy byte
@@ -133,6 +132,7 @@ class IDirect3DSurface9(Unknown):
             lib.d3d9emu_read_rgba(ctx, self._cptr, self.pitch, self.width, self.height, f,
                                   ffi.from_buffer(out))
             return out
+        px = self.pixels()
         if f == lib.D3DFMT_R5G6B5:
             p = px.astype(np.uint32)
             out = np.empty((self.height, self.width, 4), np.uint8)
