@@ -1,22 +1,11 @@
-import os
-import shutil
+from setuptools import find_packages, setup
 
-from setuptools import setup
-from setuptools.command.build_py import build_py
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-class build_py_with_samples(build_py):
-    """Also ship samples/ in the package (as d3d9emu/_samples), so that an installed d3d9emu can
-    run and compare them (python -m d3d9emu.compare --samples) without the checkout."""
-
-    def run(self):
-        super().run()
-        src = os.path.join(HERE, "samples")
-        if os.path.isdir(src):
-            shutil.copytree(src, os.path.join(self.build_lib, "d3d9emu", "_samples"), dirs_exist_ok=True,
-                            ignore=shutil.ignore_patterns("__pycache__", "*.png", "*.bmp", "*.jpg"))
-
-
-setup(cffi_modules=["d3d9emu/_build.py:ffibuilder"], cmdclass={"build_py": build_py_with_samples})
+# samples/ stays at the top of the checkout (python samples/x.py) and installs as the
+# subpackage d3d9emu.samples, with its effect files, so `d3d9emu run NAME` works anywhere.
+setup(
+    packages=find_packages(include=["d3d9emu", "d3d9emu.*"]) + ["d3d9emu.samples"],
+    package_dir={"d3d9emu.samples": "samples"},
+    # py.typed and the stub: the type information of `from d3d9emu import *` (tools/gen_stubs.py)
+    package_data={"d3d9emu": ["py.typed", "*.pyi"], "d3d9emu.samples": ["fx/*.fx"]},
+    cffi_modules=["d3d9emu/_build.py:ffibuilder"],
+)

@@ -21,7 +21,7 @@ from d3d9emu import *  # noqa: E402,F401,F403
 from d3d9emu._ffi import ffi as _ffi, lib as _lib  # noqa: E402  (draw_overhead's C-only loop)
 from d3d9emu import testing  # noqa: E402
 
-from common import WARMUP, timed  # noqa: E402,F401
+from common import WARMUP, batch_median, timed  # noqa: E402,F401
 
 THREADS = 1      # the rasterizer threads of every scene's device (run.py sets it per run)
 
@@ -327,7 +327,194 @@ def scene_point_light_grid(repeats):
     return out
 
 
+def scene_effect_overhead(repeats):
+    """1,000 x (SetMatrix + 4 x SetValue + CommitChanges + DrawSubset) inside a pass of the
+    textbook's pointlight.fx (book 2's per-object effect loop): the ID3DXEffect's Python cost
+    per object (effect_us: the setters and CommitChanges writing the changed constants) plus
+    the draw's. While the device cannot draw with a shader, the draw part is DrawSubset's
+    Python overhead measured with the fixed-function pipeline (draw_python_us, as
+    draw_overhead measures it) and shader_draw is false."""
+    dev = make_device(800, 600)
+    box = D3DXCreateBox(dev, 1, 1, 1)
+    fx, _ = D3DXCreateEffectFromFile(dev, os.path.join(os.path.dirname(HERE), "samples", "fx", "pointlight.fx"),
+                                     None, None, 0, None)
+    h_wvp, h_world, h_amb, h_dif, h_spec = (fx.GetParameterByName(None, n) for n in (
+        "gWVP", "gWorld", "gAmbientMtrl", "gDiffuseMtrl", "gSpecMtrl"))
+    vp = D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -30), D3DXVECTOR3(0, 0, 0), D3DXVECTOR3(0, 1, 0)) * \
+        D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 4 / 3, 1, 100)
+    worlds = [D3DXMatrixTranslation(None, (k % 40) - 20, (k // 40) - 12, 0) for k in range(1000)]
+    objects = [(w, w * vp, D3DXCOLOR(k / 1000, 0.5, 0.25, 1)) for k, w in enumerate(worlds)]
+
+    def effect_only():
+        for w, wvp, c in objects:
+            fx.SetMatrix(h_wvp, wvp)
+            fx.SetValue(h_amb, c, 16)
+            fx.SetValue(h_dif, c, 16)
+            fx.SetValue(h_spec, c, 16)
+            fx.SetValue(h_world, w, 64)
+            fx.CommitChanges()
+
+    def full():
+        for w, wvp, c in objects:
+            fx.SetMatrix(h_wvp, wvp)
+            fx.SetValue(h_amb, c, 16)
+            fx.SetValue(h_dif, c, 16)
+            fx.SetValue(h_spec, c, 16)
+            fx.SetValue(h_world, w, 64)
+            fx.CommitChanges()
+            box.DrawSubset(0)
+
+    fx.Begin(0)
+    fx.BeginPass(0)
+    t_fx = timed(effect_only, repeats)
+    try:
+        box.DrawSubset(0)
+        shader_draw = True
+    except D3DError:
+        shader_draw = False
+    t_full = timed(full, repeats) if shader_draw else None
+    fx.EndPass()
+    fx.End()
+    line = {"scene": "effect_overhead", "draws": 1000, "shader_draw": shader_draw,
+            "effect_us": round(t_fx / 1000 * 1e6, 2)}
+    if shader_draw:
+        line["us_per_draw"] = round(t_full / 1000 * 1e6, 2)
+    else:
+        dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -30), D3DXVECTOR3(0, 0, 0),
+                                                        D3DXVECTOR3(0, 1, 0)))
+        dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 4 / 3, 1, 100))
+
+        def draws():
+            for w in worlds:
+                box.DrawSubset(0)
+        t_api = timed(draws, repeats)
+        ctx, desc = dev._ctx, dev._desc
+
+        def c_only():
+            for w in worlds:
+                _lib.d3d9emu_draw(ctx, desc)
+        t_c = timed(c_only, repeats)
+        line["draw_python_us"] = round((t_api - t_c) / 1000 * 1e6, 2)
+        line["us_per_draw"] = round(line["effect_us"] + line["draw_python_us"], 2)
+    fx.Release()
+    return line
+
+
+FX_DIR = os.path.join(os.path.dirname(HERE), "samples", "fx")
+
+
+def scene_fx_compile(repeats):
+    """D3DXCreateEffectFromFile of the lecture's three effects (every pass's shaders compiled;
+    nothing cached between creations): the first creation in the process and the median."""
+    import time
+    dev = make_device(64, 64)
+    out = []
+    for name in ("pointlight", "spotlight", "phong"):
+        times = []
+        for _ in range(max(repeats, 3)):
+            t0 = time.perf_counter()
+            fx, _ = D3DXCreateEffectFromFile(dev, os.path.join(FX_DIR, name + ".fx"), None, None, D3DXSHADER_DEBUG,
+                                             None)
+            times.append(time.perf_counter() - t0)
+            fx.Release()
+        out.append({"scene": "fx_compile", "effect": name + ".fx", "first_ms": round(times[0] * 1e3, 2),
+                    "median_ms": round(sorted(times)[len(times) // 2] * 1e3, 2)})
+    return out
+
+
+def _demo(name, cls):
+    """A book 2 demo (samples/NAME.py) made as its WinMain makes it, on the C device, its
+    first frame's updateScene done; returns (device, frame function). GfxStats' text is left
+    out of the frame (the fixed-function frames it is compared with have none)."""
+    from d3d9emu import app, samples
+    app.gd3dApp = app.gd3dDevice = app.gDInput = None
+    mod = samples.load(name)
+    demo = getattr(mod, cls)(None, name, D3DDEVTYPE_HAL, D3DCREATE_HARDWARE_VERTEXPROCESSING)
+    app.gd3dApp = demo
+    app.gDInput = app.DirectInput(DISCL_NONEXCLUSIVE | DISCL_FOREGROUND, DISCL_NONEXCLUSIVE | DISCL_FOREGROUND)
+    dev = app.gd3dDevice
+    dev.set_threads(THREADS)
+    demo.mGfxStats.display = lambda: None
+    demo.updateScene(0.0)
+
+    def frame():
+        demo.drawScene()
+        readback(dev)
+    return demo, frame
+
+
+def _fixed_function_teapot():
+    """specular_demo's teapot, camera and values through the fixed-function pipeline (a
+    directional light, Gouraud): the frame the per-pixel Phong demo is compared with."""
+    dev = make_device(800, 600)
+    teapot = D3DXCreateTeapot(dev)
+    light = D3DLIGHT9()
+    light.Type = D3DLIGHT_DIRECTIONAL
+    light.Ambient, light.Diffuse, light.Specular = D3DXCOLOR(.4, .4, .4, 1), D3DXCOLOR(1, 1, 1, 1), D3DXCOLOR(1, 1, 1, 1)
+    light.Direction = D3DXVECTOR3(0, 0, 1)
+    dev.SetLight(0, light)
+    dev.LightEnable(0, TRUE)
+    m = D3DMATERIAL9()
+    m.Ambient = m.Diffuse = D3DXCOLOR(0, 0, 1, 1)
+    m.Specular, m.Power = D3DXCOLOR(.8, .8, .8, 1), 8.0
+    dev.SetMaterial(m)
+    dev.SetRenderState(D3DRS_SPECULARENABLE, TRUE)
+    eye = D3DXVECTOR3(6 * np.cos(1.2 * np.pi), 3, 6 * np.sin(1.2 * np.pi))
+    dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, eye, D3DXVECTOR3(0, 0, 0), D3DXVECTOR3(0, 1, 0)))
+    dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 800 / 600, 1, 5000))
+
+    def frame():
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFFEEEEEE, 1.0, 0)
+        dev.BeginScene()
+        teapot.DrawSubset(0)
+        dev.EndScene()
+        readback(dev)
+    return dev, frame
+
+
+def _fixed_function_grid():
+    """samples/point_light_grid.py's Gouraud view: the demos' grid, pillars and balls through
+    the fixed-function point light."""
+    import point_light_grid as s
+    s.Shade = "gouraud"
+    s.Device = make_device(s.Width, s.Height)
+    s.Setup()
+
+    def frame():
+        s.Display(0.0)
+        readback(s.Device)
+    return s.Device, frame
+
+
+def scene_effect_demos(repeats):
+    """The lecture's Point Light, Spot Light and Phong demos (samples/*_demo.py, one frame
+    each, 800x600, the C device) against the fixed-function Gouraud frame of the same geometry
+    (point_light_grid's Gouraud view for the first two, the teapot lit per vertex for Phong),
+    timed in turns (batches of 5 frames, 10 pairs, the median ratio and its quartiles as
+    bench/ab.py measures two builds). The targets: 1.3 (point, spot), 2.5 (Phong)."""
+    from common import alternate
+    if not testing.hal_runs_shaders():
+        return {"scene": "effect_demos", "skipped": "the C device does not run shaders yet"}
+    out = []
+    ff_grid = _fixed_function_grid()[1]
+    ff_teapot = _fixed_function_teapot()[1]
+    for name, cls, ff, target in (("point_light_demo", "PointLightDemo", ff_grid, 1.3),
+                                  ("spot_light_demo", "SpotlightDemo", ff_grid, 1.3),
+                                  ("phong_demo", "PhongDemo", ff_teapot, 2.5)):
+        demo, frame = _demo(name, cls)
+        for f in (frame, ff):
+            for _ in range(WARMUP):
+                f()
+        a, b, (q1, med, q3) = alternate(lambda: batch_median(ff, 5), lambda: batch_median(frame, 5), 10)
+        out.append({"scene": "effect_demos", "demo": name, "size": "800x600",
+                    "frame_ms": round(sorted(b)[len(b) // 2], 3), "fixed_function_ms": round(sorted(a)[len(a) // 2], 3),
+                    "ratio": round(med, 3), "ratio_quartiles": [round(q1, 3), round(q3, 3)], "target": target})
+        demo.Release()
+    return out
+
+
 SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": scene_point_light,
           "point_light_phong": scene_point_light_phong, "tiny_tris": scene_tiny_tris,
           "draw_overhead": scene_draw_overhead, "lit_vertices": scene_lit_vertices,
-          "point_light_grid": scene_point_light_grid}
+          "point_light_grid": scene_point_light_grid, "effect_overhead": scene_effect_overhead,
+          "fx_compile": scene_fx_compile, "effect_demos": scene_effect_demos}

@@ -141,6 +141,7 @@ D3DDEVTYPE_HAL: int
 D3DDEVTYPE_NULLREF: int
 D3DDEVTYPE_REF: int
 D3DDEVTYPE_SW: int
+D3DDMAPSAMPLER: int
 D3DDMT_DISABLE: int
 D3DDMT_ENABLE: int
 D3DDTCAPS_DEC3N: int
@@ -465,6 +466,19 @@ D3DRTYPE_TEXTURE: int
 D3DRTYPE_VERTEXBUFFER: int
 D3DRTYPE_VOLUME: int
 D3DRTYPE_VOLUMETEXTURE: int
+D3DSAMP_ADDRESSU: int
+D3DSAMP_ADDRESSV: int
+D3DSAMP_ADDRESSW: int
+D3DSAMP_BORDERCOLOR: int
+D3DSAMP_DMAPOFFSET: int
+D3DSAMP_ELEMENTINDEX: int
+D3DSAMP_MAGFILTER: int
+D3DSAMP_MAXANISOTROPY: int
+D3DSAMP_MAXMIPLEVEL: int
+D3DSAMP_MINFILTER: int
+D3DSAMP_MIPFILTER: int
+D3DSAMP_MIPMAPLODBIAS: int
+D3DSAMP_SRGBTEXTURE: int
 D3DSBT_ALL: int
 D3DSBT_PIXELSTATE: int
 D3DSBT_VERTEXSTATE: int
@@ -655,6 +669,15 @@ D3DSP_WRITEMASK_ALL: int
 D3DSRO_FOG: int
 D3DSRO_POINT_SIZE: int
 D3DSRO_POSITION: int
+D3DSTENCILCAPS_DECR: int
+D3DSTENCILCAPS_DECRSAT: int
+D3DSTENCILCAPS_INCR: int
+D3DSTENCILCAPS_INCRSAT: int
+D3DSTENCILCAPS_INVERT: int
+D3DSTENCILCAPS_KEEP: int
+D3DSTENCILCAPS_REPLACE: int
+D3DSTENCILCAPS_TWOSIDED: int
+D3DSTENCILCAPS_ZERO: int
 D3DSTENCILOP_DECR: int
 D3DSTENCILOP_DECRSAT: int
 D3DSTENCILOP_INCR: int
@@ -670,6 +693,71 @@ D3DSTT_VOLUME: int
 D3DSWAPEFFECT_COPY: int
 D3DSWAPEFFECT_DISCARD: int
 D3DSWAPEFFECT_FLIP: int
+D3DTADDRESS_BORDER: int
+D3DTADDRESS_CLAMP: int
+D3DTADDRESS_MIRROR: int
+D3DTADDRESS_MIRRORONCE: int
+D3DTADDRESS_WRAP: int
+D3DTA_ALPHAREPLICATE: int
+D3DTA_COMPLEMENT: int
+D3DTA_CONSTANT: int
+D3DTA_CURRENT: int
+D3DTA_DIFFUSE: int
+D3DTA_SPECULAR: int
+D3DTA_TEMP: int
+D3DTA_TEXTURE: int
+D3DTA_TFACTOR: int
+D3DTEXF_ANISOTROPIC: int
+D3DTEXF_CONVOLUTIONMONO: int
+D3DTEXF_GAUSSIANQUAD: int
+D3DTEXF_LINEAR: int
+D3DTEXF_NONE: int
+D3DTEXF_POINT: int
+D3DTEXF_PYRAMIDALQUAD: int
+D3DTOP_ADD: int
+D3DTOP_ADDSIGNED2X: int
+D3DTOP_ADDSIGNED: int
+D3DTOP_ADDSMOOTH: int
+D3DTOP_BLENDCURRENTALPHA: int
+D3DTOP_BLENDDIFFUSEALPHA: int
+D3DTOP_BLENDFACTORALPHA: int
+D3DTOP_BLENDTEXTUREALPHA: int
+D3DTOP_BLENDTEXTUREALPHAPM: int
+D3DTOP_BUMPENVMAP: int
+D3DTOP_BUMPENVMAPLUMINANCE: int
+D3DTOP_DISABLE: int
+D3DTOP_DOTPRODUCT3: int
+D3DTOP_LERP: int
+D3DTOP_MODULATE2X: int
+D3DTOP_MODULATE4X: int
+D3DTOP_MODULATE: int
+D3DTOP_MODULATEALPHA_ADDCOLOR: int
+D3DTOP_MODULATECOLOR_ADDALPHA: int
+D3DTOP_MODULATEINVALPHA_ADDCOLOR: int
+D3DTOP_MODULATEINVCOLOR_ADDALPHA: int
+D3DTOP_MULTIPLYADD: int
+D3DTOP_PREMODULATE: int
+D3DTOP_SELECTARG1: int
+D3DTOP_SELECTARG2: int
+D3DTOP_SUBTRACT: int
+D3DTSS_ALPHAARG0: int
+D3DTSS_ALPHAARG1: int
+D3DTSS_ALPHAARG2: int
+D3DTSS_ALPHAOP: int
+D3DTSS_BUMPENVLOFFSET: int
+D3DTSS_BUMPENVLSCALE: int
+D3DTSS_BUMPENVMAT00: int
+D3DTSS_BUMPENVMAT01: int
+D3DTSS_BUMPENVMAT10: int
+D3DTSS_BUMPENVMAT11: int
+D3DTSS_COLORARG0: int
+D3DTSS_COLORARG1: int
+D3DTSS_COLORARG2: int
+D3DTSS_COLOROP: int
+D3DTSS_CONSTANT: int
+D3DTSS_RESULTARG: int
+D3DTSS_TEXCOORDINDEX: int
+D3DTSS_TEXTURETRANSFORMFLAGS: int
 D3DTS_PROJECTION: int
 D3DTS_TEXTURE0: int
 D3DTS_TEXTURE1: int
@@ -684,6 +772,12 @@ D3DTS_WORLD1: int
 D3DTS_WORLD2: int
 D3DTS_WORLD3: int
 D3DTS_WORLD: int
+D3DTTFF_COUNT1: int
+D3DTTFF_COUNT2: int
+D3DTTFF_COUNT3: int
+D3DTTFF_COUNT4: int
+D3DTTFF_DISABLE: int
+D3DTTFF_PROJECTED: int
 D3DUSAGE_AUTOGENMIPMAP: int
 D3DUSAGE_DEPTHSTENCIL: int
 D3DUSAGE_DONOTCLIP: int
@@ -700,6 +794,10 @@ D3DVBF_2WEIGHTS: int
 D3DVBF_3WEIGHTS: int
 D3DVBF_DISABLE: int
 D3DVBF_TWEENING: int
+D3DVERTEXTEXTURESAMPLER0: int
+D3DVERTEXTEXTURESAMPLER1: int
+D3DVERTEXTEXTURESAMPLER2: int
+D3DVERTEXTEXTURESAMPLER3: int
 D3DVS20CAPS_PREDICATION: int
 D3DVS20_MAX_DYNAMICFLOWCONTROLDEPTH: int
 D3DVS20_MAX_NUMTEMPS: int
@@ -735,6 +833,10 @@ D3DVTXPCAPS_LOCALVIEWER: int
 D3DVTXPCAPS_MATERIALSOURCE7: int
 D3DVTXPCAPS_POSITIONALLIGHTS: int
 D3DVTXPCAPS_TEXGEN: int
+D3DWRAPCOORD_0: int
+D3DWRAPCOORD_1: int
+D3DWRAPCOORD_2: int
+D3DWRAPCOORD_3: int
 D3DWRAP_U: int
 D3DWRAP_V: int
 D3DWRAP_W: int
@@ -748,6 +850,11 @@ D3DXERR_INVALIDMESH: int
 D3DXERR_LOADEDMESHASNODATA: int
 D3DXERR_SKINNINGNOTSUPPORTED: int
 D3DXERR_TOOMANYINFLUENCES: int
+D3DXFX_DONOTSAVESAMPLERSTATE: int
+D3DXFX_DONOTSAVESHADERSTATE: int
+D3DXFX_DONOTSAVESTATE: int
+D3DXFX_LARGEADDRESSAWARE: int
+D3DXFX_NOT_CLONEABLE: int
 D3DXIFF_BMP: int
 D3DXIFF_DDS: int
 D3DXIFF_DIB: int
@@ -830,6 +937,9 @@ D3DXSHADER_SKIPOPTIMIZATION: int
 D3DXSHADER_SKIPVALIDATION: int
 D3DXSHADER_USE_LEGACY_D3DX9_31_DLL: int
 D3DX_1BYPI: float
+D3DX_PARAMETER_ANNOTATION: int
+D3DX_PARAMETER_LITERAL: int
+D3DX_PARAMETER_SHARED: int
 D3DX_PI: float
 D3DX_SDK_VERSION: int
 D3DZB_FALSE: int
@@ -1445,9 +1555,23 @@ class ID3DXBuffer:
 
 class ID3DXConstantTable:
     """The constants of a compiled shader and the setters that write them to a device."""
+    def AddRef(self) -> int:
+        """D3D9: ULONG AddRef()
+        Python: AddRef() -> int"""
+        ...
+    def GetBufferPointer(self) -> Any:
+        """D3D9: LPVOID GetBufferPointer()
+        Python: GetBufferPointer() -> Any"""
+        ...
+    def GetBufferSize(self) -> int:
+        """D3D9: DWORD GetBufferSize()
+        Python: GetBufferSize() -> int"""
+        ...
     def GetConstant(self, hConstant: int, Index: int) -> int:
         """D3D9: D3DXHANDLE GetConstant(D3DXHANDLE hConstant, UINT Index)
-        Python: GetConstant(hConstant, Index) -> int"""
+        Python: GetConstant(hConstant, Index) -> int
+        
+        A top-level constant (hConstant None) or a member of a struct constant."""
         ...
     def GetConstantByName(self, hConstant: int, pName: str) -> int:
         """D3D9: D3DXHANDLE GetConstantByName(D3DXHANDLE hConstant, LPCSTR pName)
@@ -1468,10 +1592,6 @@ class ID3DXConstantTable:
     def GetSamplerIndex(self, hConstant: int) -> int:
         """D3D9: UINT GetSamplerIndex(D3DXHANDLE hConstant)
         Python: GetSamplerIndex(hConstant) -> int"""
-        ...
-    def GetShaderConstantsBufferPointer(self) -> Any:
-        """D3D9: LPCVOID GetShaderConstantsBufferPointer()
-        Python: GetShaderConstantsBufferPointer() -> Any"""
         ...
     def Release(self) -> int:
         """D3D9: ULONG Release()
@@ -1513,6 +1633,10 @@ class ID3DXConstantTable:
         """D3D9: HRESULT SetMatrixArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX* pMatrix, UINT Count)
         Python: SetMatrixArray(pDevice, hConstant, pMatrix, Count) -> D3D_OK"""
         ...
+    def SetMatrixPointerArray(self, pDevice: IDirect3DDevice9 | None, hConstant: int, ppMatrix: D3DXMATRIX | None, Count: int) -> int:
+        """D3D9: HRESULT SetMatrixPointerArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX** ppMatrix, UINT Count)
+        Python: SetMatrixPointerArray(pDevice, hConstant, ppMatrix, Count) -> D3D_OK"""
+        ...
     def SetMatrixTranspose(self, pDevice: IDirect3DDevice9 | None, hConstant: int, pMatrix: D3DXMATRIX | None) -> int:
         """D3D9: HRESULT SetMatrixTranspose(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX* pMatrix)
         Python: SetMatrixTranspose(pDevice, hConstant, pMatrix) -> D3D_OK"""
@@ -1520,6 +1644,10 @@ class ID3DXConstantTable:
     def SetMatrixTransposeArray(self, pDevice: IDirect3DDevice9 | None, hConstant: int, pMatrix: D3DXMATRIX | None, Count: int) -> int:
         """D3D9: HRESULT SetMatrixTransposeArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX* pMatrix, UINT Count)
         Python: SetMatrixTransposeArray(pDevice, hConstant, pMatrix, Count) -> D3D_OK"""
+        ...
+    def SetMatrixTransposePointerArray(self, pDevice: IDirect3DDevice9 | None, hConstant: int, ppMatrix: D3DXMATRIX | None, Count: int) -> int:
+        """D3D9: HRESULT SetMatrixTransposePointerArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX** ppMatrix, UINT Count)
+        Python: SetMatrixTransposePointerArray(pDevice, hConstant, ppMatrix, Count) -> D3D_OK"""
         ...
     def SetValue(self, pDevice: IDirect3DDevice9 | None, hConstant: int, pData: Any, Bytes: int) -> int:
         """D3D9: HRESULT SetValue(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, LPCVOID pData, UINT Bytes)
@@ -1533,7 +1661,7 @@ class ID3DXConstantTable:
         """D3D9: HRESULT SetVectorArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXVECTOR4* pVector, UINT Count)
         Python: SetVectorArray(pDevice, hConstant, pVector, Count) -> D3D_OK"""
         ...
-    def __init__(self, constants: Any, version: Any, target: Any = ..., creator: Any = ...) -> None: ...
+    def __init__(self, constants: Any, version: Any, target: Any = ..., creator: Any = ..., blob: Any = ...) -> None: ...
     @classmethod
     def from_ctab(cls, payload: Any, version: Any) -> Any:
         """d3d9emu extension (no D3D9 counterpart)."""
@@ -2002,6 +2130,359 @@ class ID3DXFont:
     @property
     def released(self) -> Any: ...
 
+class ID3DXEffect:
+    def AddRef(self) -> int:
+        """D3D9: ULONG AddRef()
+        Python: AddRef() -> int"""
+        ...
+    def Begin(self, Flags: int = ...) -> int:
+        """D3D9: HRESULT Begin([out] UINT* pPasses, DWORD Flags)
+        Python: Begin(Flags) -> int
+        
+        Start the current technique: returns the number of passes. Saves the state its
+        passes set unless D3DXFX_DONOTSAVESTATE (shader state too unless
+        D3DXFX_DONOTSAVESHADERSTATE)."""
+        ...
+    def BeginPass(self, Pass: int) -> int:
+        """D3D9: HRESULT BeginPass(UINT Pass)
+        Python: BeginPass(Pass) -> D3D_OK"""
+        ...
+    def CloneEffect(self, pDevice: IDirect3DDevice9 | None) -> ID3DXEffect:
+        """D3D9: HRESULT CloneEffect(LPDIRECT3DDEVICE9 pDevice, [out] LPD3DXEFFECT* ppEffect)
+        Python: CloneEffect(pDevice) -> ID3DXEffect
+        
+        A new effect from the same source on pDevice, with this effect's parameter values."""
+        ...
+    def CommitChanges(self) -> int:
+        """D3D9: HRESULT CommitChanges()
+        Python: CommitChanges() -> D3D_OK
+        
+        Send the states and constants of the active pass that read parameters changed since
+        the pass was applied (nothing outside a pass)."""
+        ...
+    def End(self) -> int:
+        """D3D9: HRESULT End()
+        Python: End() -> D3D_OK
+        
+        Restore the state Begin saved (D3D_OK also without Begin, as D3DX)."""
+        ...
+    def EndPass(self) -> int:
+        """D3D9: HRESULT EndPass()
+        Python: EndPass() -> D3D_OK"""
+        ...
+    def FindNextValidTechnique(self, hTechnique: int) -> int:
+        """D3D9: HRESULT FindNextValidTechnique(D3DXHANDLE hTechnique, [out] D3DXHANDLE* pTechnique)
+        Python: FindNextValidTechnique(hTechnique) -> int
+        
+        The next technique after hTechnique (None: from the first) the device can run, or
+        None when there is none."""
+        ...
+    def GetAnnotation(self, hObject: int, Index: int) -> int:
+        """D3D9: D3DXHANDLE GetAnnotation(D3DXHANDLE hObject, UINT Index)
+        Python: GetAnnotation(hObject, Index) -> int"""
+        ...
+    def GetAnnotationByName(self, hObject: int, pName: str) -> int:
+        """D3D9: D3DXHANDLE GetAnnotationByName(D3DXHANDLE hObject, LPCSTR pName)
+        Python: GetAnnotationByName(hObject, pName) -> int"""
+        ...
+    def GetBool(self, hParameter: int) -> int:
+        """D3D9: HRESULT GetBool(D3DXHANDLE hParameter, [out] BOOL* pb)
+        Python: GetBool(hParameter) -> int"""
+        ...
+    def GetBoolArray(self, hParameter: int, pb: Any, Count: int | None = ...) -> int:
+        """D3D9: HRESULT GetBoolArray(D3DXHANDLE hParameter, [out] BOOL* pb, UINT Count)
+        Python: GetBoolArray(hParameter, pb, Count) -> int"""
+        ...
+    def GetCurrentTechnique(self) -> int:
+        """D3D9: D3DXHANDLE GetCurrentTechnique()
+        Python: GetCurrentTechnique() -> int"""
+        ...
+    def GetDesc(self) -> D3DXEFFECT_DESC:
+        """D3D9: HRESULT GetDesc([out] D3DXEFFECT_DESC* pDesc)
+        Python: GetDesc() -> D3DXEFFECT_DESC"""
+        ...
+    def GetDevice(self) -> IDirect3DDevice9:
+        """D3D9: HRESULT GetDevice([out] LPDIRECT3DDEVICE9* ppDevice)
+        Python: GetDevice() -> IDirect3DDevice9"""
+        ...
+    def GetFloat(self, hParameter: int) -> float:
+        """D3D9: HRESULT GetFloat(D3DXHANDLE hParameter, [out] FLOAT* pf)
+        Python: GetFloat(hParameter) -> float"""
+        ...
+    def GetFloatArray(self, hParameter: int, pf: Any, Count: int | None = ...) -> float:
+        """D3D9: HRESULT GetFloatArray(D3DXHANDLE hParameter, [out] FLOAT* pf, UINT Count)
+        Python: GetFloatArray(hParameter, pf, Count) -> float"""
+        ...
+    def GetFunction(self, Index: int) -> int:
+        """D3D9: D3DXHANDLE GetFunction(UINT Index)
+        Python: GetFunction(Index) -> int"""
+        ...
+    def GetFunctionByName(self, pName: str) -> int:
+        """D3D9: D3DXHANDLE GetFunctionByName(LPCSTR pName)
+        Python: GetFunctionByName(pName) -> int"""
+        ...
+    def GetFunctionDesc(self, hFunction: int) -> D3DXFUNCTION_DESC:
+        """D3D9: HRESULT GetFunctionDesc(D3DXHANDLE hFunction, [out] D3DXFUNCTION_DESC* pDesc)
+        Python: GetFunctionDesc(hFunction) -> D3DXFUNCTION_DESC"""
+        ...
+    def GetInt(self, hParameter: int) -> int:
+        """D3D9: HRESULT GetInt(D3DXHANDLE hParameter, [out] INT* pn)
+        Python: GetInt(hParameter) -> int"""
+        ...
+    def GetIntArray(self, hParameter: int, pn: Any, Count: int | None = ...) -> int:
+        """D3D9: HRESULT GetIntArray(D3DXHANDLE hParameter, [out] INT* pn, UINT Count)
+        Python: GetIntArray(hParameter, pn, Count) -> int"""
+        ...
+    def GetMatrix(self, hParameter: int) -> D3DXMATRIX:
+        """D3D9: HRESULT GetMatrix(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix)
+        Python: GetMatrix(hParameter) -> D3DXMATRIX"""
+        ...
+    def GetMatrixArray(self, hParameter: int, Count: int) -> D3DXMATRIX:
+        """D3D9: HRESULT GetMatrixArray(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix, UINT Count)
+        Python: GetMatrixArray(hParameter, Count) -> D3DXMATRIX"""
+        ...
+    def GetMatrixPointerArray(self, hParameter: int, Count: int) -> D3DXMATRIX:
+        """D3D9: HRESULT GetMatrixPointerArray(D3DXHANDLE hParameter, [out] D3DXMATRIX** ppMatrix, UINT Count)
+        Python: GetMatrixPointerArray(hParameter, Count) -> D3DXMATRIX"""
+        ...
+    def GetMatrixTranspose(self, hParameter: int) -> D3DXMATRIX:
+        """D3D9: HRESULT GetMatrixTranspose(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix)
+        Python: GetMatrixTranspose(hParameter) -> D3DXMATRIX"""
+        ...
+    def GetMatrixTransposeArray(self, hParameter: int, Count: int) -> D3DXMATRIX:
+        """D3D9: HRESULT GetMatrixTransposeArray(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix, UINT Count)
+        Python: GetMatrixTransposeArray(hParameter, Count) -> D3DXMATRIX"""
+        ...
+    def GetMatrixTransposePointerArray(self, hParameter: int, Count: int) -> D3DXMATRIX:
+        """D3D9: HRESULT GetMatrixTransposePointerArray(D3DXHANDLE hParameter, [out] D3DXMATRIX** ppMatrix, UINT Count)
+        Python: GetMatrixTransposePointerArray(hParameter, Count) -> D3DXMATRIX"""
+        ...
+    def GetParameter(self, hParameter: int, Index: int) -> int:
+        """D3D9: D3DXHANDLE GetParameter(D3DXHANDLE hParameter, UINT Index)
+        Python: GetParameter(hParameter, Index) -> int
+        
+        A top-level parameter (hParameter None) or a member of a struct parameter."""
+        ...
+    def GetParameterByName(self, hParameter: int, pName: str) -> int:
+        """D3D9: D3DXHANDLE GetParameterByName(D3DXHANDLE hParameter, LPCSTR pName)
+        Python: GetParameterByName(hParameter, pName) -> int"""
+        ...
+    def GetParameterBySemantic(self, hParameter: int, pSemantic: str) -> int:
+        """D3D9: D3DXHANDLE GetParameterBySemantic(D3DXHANDLE hParameter, LPCSTR pSemantic)
+        Python: GetParameterBySemantic(hParameter, pSemantic) -> int"""
+        ...
+    def GetParameterDesc(self, hParameter: int) -> D3DXPARAMETER_DESC:
+        """D3D9: HRESULT GetParameterDesc(D3DXHANDLE hParameter, [out] D3DXPARAMETER_DESC* pDesc)
+        Python: GetParameterDesc(hParameter) -> D3DXPARAMETER_DESC"""
+        ...
+    def GetParameterElement(self, hParameter: int, Index: int) -> int:
+        """D3D9: D3DXHANDLE GetParameterElement(D3DXHANDLE hParameter, UINT Index)
+        Python: GetParameterElement(hParameter, Index) -> int"""
+        ...
+    def GetPass(self, hTechnique: int, Index: int) -> int:
+        """D3D9: D3DXHANDLE GetPass(D3DXHANDLE hTechnique, UINT Index)
+        Python: GetPass(hTechnique, Index) -> int"""
+        ...
+    def GetPassByName(self, hTechnique: int, pName: str) -> int:
+        """D3D9: D3DXHANDLE GetPassByName(D3DXHANDLE hTechnique, LPCSTR pName)
+        Python: GetPassByName(hTechnique, pName) -> int"""
+        ...
+    def GetPassDesc(self, hPass: int) -> D3DXPASS_DESC:
+        """D3D9: HRESULT GetPassDesc(D3DXHANDLE hPass, [out] D3DXPASS_DESC* pDesc)
+        Python: GetPassDesc(hPass) -> D3DXPASS_DESC"""
+        ...
+    def GetPixelShader(self, hParameter: int) -> IDirect3DPixelShader9:
+        """D3D9: HRESULT GetPixelShader(D3DXHANDLE hParameter, [out] LPDIRECT3DPIXELSHADER9* ppPShader)
+        Python: GetPixelShader(hParameter) -> IDirect3DPixelShader9"""
+        ...
+    def GetPool(self) -> ID3DXEffectPool:
+        """D3D9: HRESULT GetPool([out] LPD3DXEFFECTPOOL* ppPool)
+        Python: GetPool() -> ID3DXEffectPool"""
+        ...
+    def GetStateManager(self) -> Any:
+        """D3D9: HRESULT GetStateManager([out] LPD3DXEFFECTSTATEMANAGER* ppManager)
+        Python: GetStateManager() -> Any"""
+        ...
+    def GetString(self, hParameter: int) -> str:
+        """D3D9: HRESULT GetString(D3DXHANDLE hParameter, [out] LPCSTR* ppString)
+        Python: GetString(hParameter) -> str"""
+        ...
+    def GetTechnique(self, Index: int) -> int:
+        """D3D9: D3DXHANDLE GetTechnique(UINT Index)
+        Python: GetTechnique(Index) -> int"""
+        ...
+    def GetTechniqueByName(self, pName: str) -> int:
+        """D3D9: D3DXHANDLE GetTechniqueByName(LPCSTR pName)
+        Python: GetTechniqueByName(pName) -> int"""
+        ...
+    def GetTechniqueDesc(self, hTechnique: int) -> D3DXTECHNIQUE_DESC:
+        """D3D9: HRESULT GetTechniqueDesc(D3DXHANDLE hTechnique, [out] D3DXTECHNIQUE_DESC* pDesc)
+        Python: GetTechniqueDesc(hTechnique) -> D3DXTECHNIQUE_DESC"""
+        ...
+    def GetTexture(self, hParameter: int) -> Any:
+        """D3D9: HRESULT GetTexture(D3DXHANDLE hParameter, [out] LPDIRECT3DBASETEXTURE9* ppTexture)
+        Python: GetTexture(hParameter) -> Any"""
+        ...
+    def GetValue(self, hParameter: int, pData: Any = ..., Bytes: int | None = ...) -> Any:
+        """D3D9: HRESULT GetValue(D3DXHANDLE hParameter, [out] LPVOID pData, UINT Bytes)
+        Python: GetValue(hParameter, pData, Bytes) -> Any
+        
+        The parameter's packed bytes (objects: the object or a list of them). With a writable
+        pData (bytearray, numpy array, ctypes structure) the bytes are also copied into it."""
+        ...
+    def GetVector(self, hParameter: int) -> D3DXVECTOR4:
+        """D3D9: HRESULT GetVector(D3DXHANDLE hParameter, [out] D3DXVECTOR4* pVector)
+        Python: GetVector(hParameter) -> D3DXVECTOR4"""
+        ...
+    def GetVectorArray(self, hParameter: int, Count: int) -> D3DXVECTOR4:
+        """D3D9: HRESULT GetVectorArray(D3DXHANDLE hParameter, [out] D3DXVECTOR4* pVector, UINT Count)
+        Python: GetVectorArray(hParameter, Count) -> D3DXVECTOR4"""
+        ...
+    def GetVertexShader(self, hParameter: int) -> IDirect3DVertexShader9:
+        """D3D9: HRESULT GetVertexShader(D3DXHANDLE hParameter, [out] LPDIRECT3DVERTEXSHADER9* ppVShader)
+        Python: GetVertexShader(hParameter) -> IDirect3DVertexShader9"""
+        ...
+    def IsParameterUsed(self, hParameter: int, hTechnique: int) -> int:
+        """D3D9: BOOL IsParameterUsed(D3DXHANDLE hParameter, D3DXHANDLE hTechnique)
+        Python: IsParameterUsed(hParameter, hTechnique) -> int"""
+        ...
+    def OnLostDevice(self) -> int:
+        """D3D9: HRESULT OnLostDevice()
+        Python: OnLostDevice() -> D3D_OK
+        
+        Release the D3DPOOL_DEFAULT textures the parameters hold (D3DX; Wine test_refcount)."""
+        ...
+    def OnResetDevice(self) -> int:
+        """D3D9: HRESULT OnResetDevice()
+        Python: OnResetDevice() -> D3D_OK"""
+        ...
+    def QueryInterface(self, riid: Any = ...) -> Any:
+        """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
+        Python: QueryInterface(riid) -> Any"""
+        ...
+    def Release(self) -> int:
+        """D3D9: ULONG Release()
+        Python: Release() -> int"""
+        ...
+    def SetBool(self, hParameter: int, b: int) -> int:
+        """D3D9: HRESULT SetBool(D3DXHANDLE hParameter, BOOL b)
+        Python: SetBool(hParameter, b) -> D3D_OK"""
+        ...
+    def SetBoolArray(self, hParameter: int, pb: int, Count: int) -> int:
+        """D3D9: HRESULT SetBoolArray(D3DXHANDLE hParameter, CONST BOOL* pb, UINT Count)
+        Python: SetBoolArray(hParameter, pb, Count) -> D3D_OK"""
+        ...
+    def SetFloat(self, hParameter: int, f: float | int) -> int:
+        """D3D9: HRESULT SetFloat(D3DXHANDLE hParameter, FLOAT f)
+        Python: SetFloat(hParameter, f) -> D3D_OK"""
+        ...
+    def SetFloatArray(self, hParameter: int, pf: Any, Count: int) -> int:
+        """D3D9: HRESULT SetFloatArray(D3DXHANDLE hParameter, CONST FLOAT* pf, UINT Count)
+        Python: SetFloatArray(hParameter, pf, Count) -> D3D_OK"""
+        ...
+    def SetInt(self, hParameter: int, n: int) -> int:
+        """D3D9: HRESULT SetInt(D3DXHANDLE hParameter, INT n)
+        Python: SetInt(hParameter, n) -> D3D_OK"""
+        ...
+    def SetIntArray(self, hParameter: int, pn: int, Count: int) -> int:
+        """D3D9: HRESULT SetIntArray(D3DXHANDLE hParameter, CONST INT* pn, UINT Count)
+        Python: SetIntArray(hParameter, pn, Count) -> D3D_OK"""
+        ...
+    def SetMatrix(self, hParameter: int, pMatrix: D3DXMATRIX | None) -> int:
+        """D3D9: HRESULT SetMatrix(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix)
+        Python: SetMatrix(hParameter, pMatrix) -> D3D_OK"""
+        ...
+    def SetMatrixArray(self, hParameter: int, pMatrix: D3DXMATRIX | None, Count: int) -> int:
+        """D3D9: HRESULT SetMatrixArray(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix, UINT Count)
+        Python: SetMatrixArray(hParameter, pMatrix, Count) -> D3D_OK"""
+        ...
+    def SetMatrixPointerArray(self, hParameter: int, ppMatrix: D3DXMATRIX | None, Count: int) -> int:
+        """D3D9: HRESULT SetMatrixPointerArray(D3DXHANDLE hParameter, CONST D3DXMATRIX** ppMatrix, UINT Count)
+        Python: SetMatrixPointerArray(hParameter, ppMatrix, Count) -> D3D_OK"""
+        ...
+    def SetMatrixTranspose(self, hParameter: int, pMatrix: D3DXMATRIX | None) -> int:
+        """D3D9: HRESULT SetMatrixTranspose(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix)
+        Python: SetMatrixTranspose(hParameter, pMatrix) -> D3D_OK"""
+        ...
+    def SetMatrixTransposeArray(self, hParameter: int, pMatrix: D3DXMATRIX | None, Count: int) -> int:
+        """D3D9: HRESULT SetMatrixTransposeArray(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix, UINT Count)
+        Python: SetMatrixTransposeArray(hParameter, pMatrix, Count) -> D3D_OK"""
+        ...
+    def SetMatrixTransposePointerArray(self, hParameter: int, ppMatrix: D3DXMATRIX | None, Count: int) -> int:
+        """D3D9: HRESULT SetMatrixTransposePointerArray(D3DXHANDLE hParameter, CONST D3DXMATRIX** ppMatrix, UINT Count)
+        Python: SetMatrixTransposePointerArray(hParameter, ppMatrix, Count) -> D3D_OK"""
+        ...
+    def SetString(self, hParameter: int, pString: str) -> int:
+        """D3D9: HRESULT SetString(D3DXHANDLE hParameter, LPCSTR pString)
+        Python: SetString(hParameter, pString) -> D3D_OK"""
+        ...
+    def SetTechnique(self, hTechnique: int) -> int:
+        """D3D9: HRESULT SetTechnique(D3DXHANDLE hTechnique)
+        Python: SetTechnique(hTechnique) -> D3D_OK"""
+        ...
+    def SetTexture(self, hParameter: int, pTexture: Any) -> int:
+        """D3D9: HRESULT SetTexture(D3DXHANDLE hParameter, LPDIRECT3DBASETEXTURE9 pTexture)
+        Python: SetTexture(hParameter, pTexture) -> D3D_OK"""
+        ...
+    def SetValue(self, hParameter: int, pData: Any, Bytes: int) -> int:
+        """D3D9: HRESULT SetValue(D3DXHANDLE hParameter, LPCVOID pData, UINT Bytes)
+        Python: SetValue(hParameter, pData, Bytes) -> D3D_OK"""
+        ...
+    def SetVector(self, hParameter: int, pVector: D3DXVECTOR4 | None) -> int:
+        """D3D9: HRESULT SetVector(D3DXHANDLE hParameter, CONST D3DXVECTOR4* pVector)
+        Python: SetVector(hParameter, pVector) -> D3D_OK"""
+        ...
+    def SetVectorArray(self, hParameter: int, pVector: D3DXVECTOR4 | None, Count: int) -> int:
+        """D3D9: HRESULT SetVectorArray(D3DXHANDLE hParameter, CONST D3DXVECTOR4* pVector, UINT Count)
+        Python: SetVectorArray(hParameter, pVector, Count) -> D3D_OK"""
+        ...
+    def ValidateTechnique(self, hTechnique: int) -> int:
+        """D3D9: HRESULT ValidateTechnique(D3DXHANDLE hTechnique)
+        Python: ValidateTechnique(hTechnique) -> D3D_OK
+        
+        D3D_OK when the device can run every pass (its shader versions within the caps);
+        E_FAIL otherwise; an unknown technique is INVALIDCALL."""
+        ...
+    def __init__(self, device: Any, front: Any, flags: Any, pool: Any, skip: Any, source: Any) -> None: ...
+    @property
+    def released(self) -> Any: ...
+
+class ID3DXEffectPool:
+    """Parameters declared `shared` live here, one per name and type, for every effect created
+    with the pool (Wine test_effect_shared_parameters: same value seen by all of them; a changed
+    value reaches each effect's CommitChanges; the parameter goes away with its last effect)."""
+    def AddRef(self) -> Any:
+        """D3D9: ULONG AddRef()
+        Python: AddRef() -> int"""
+        ...
+    def QueryInterface(self, riid: Any = ...) -> Any:
+        """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
+        Python: QueryInterface(riid) -> Any"""
+        ...
+    def Release(self) -> Any:
+        """D3D9: ULONG Release()
+        Python: Release() -> int"""
+        ...
+    def __init__(self) -> None: ...
+    @property
+    def released(self) -> Any: ...
+
+class D3DXEFFECT_DESC:
+    def __init__(self, Creator: Any, Parameters: Any, Techniques: Any, Functions: Any) -> None: ...
+
+class D3DXTECHNIQUE_DESC:
+    def __init__(self, Name: Any, Passes: Any, Annotations: Any) -> None: ...
+
+class D3DXPASS_DESC:
+    def __init__(self, Name: Any, Annotations: Any, pVertexShaderFunction: Any, pPixelShaderFunction: Any) -> None: ...
+
+class D3DXFUNCTION_DESC:
+    def __init__(self, Name: Any, Annotations: Any) -> None: ...
+
+class D3DXPARAMETER_DESC:
+    def __init__(self, **kw: Any) -> None: ...
+    def __repr__(self) -> Any: ...
+
 class DIMOUSESTATE(Structure):
     """D3D9 DIMOUSESTATE"""
     lX: int
@@ -2426,7 +2907,9 @@ class IDirect3DDevice9:
         """D3D9: HRESULT Present(CONST RECT* pSourceRect, CONST RECT* pDestRect, HWND hDestWindowOverride, CONST RGNDATA* pDirtyRegion)
         Python: Present(pSourceRect, pDestRect, hDestWindowOverride, pDirtyRegion) -> D3D_OK
         
-        Headless: counts the frame and, when capturing, writes the back buffer to a PNG."""
+        Counts the frame, shows it in the window when that window is live (d3d9emu.live:
+        hDestWindowOverride, else the device window, else the focus window; stretched to its
+        client area) and, when capturing, writes the back buffer to a PNG."""
         ...
     def ProcessVertices(self, SrcStartIndex: int, DestIndex: int, VertexCount: int, pDestBuffer: IDirect3DVertexBuffer9 | None, pVertexDecl: IDirect3DVertexDeclaration9 | None = ..., Flags: int = ...) -> int:
         """D3D9: HRESULT ProcessVertices(UINT SrcStartIndex, UINT DestIndex, UINT VertexCount, IDirect3DVertexBuffer9* pDestBuffer, IDirect3DVertexDeclaration9* pVertexDecl, DWORD Flags)
@@ -2759,6 +3242,7 @@ class IDirect3DSurface9:
         Python: UnlockRect() -> D3D_OK"""
         ...
     def __init__(self, device: Any, width: Any, height: Any, fmt: Any, usage: Any, pool: Any) -> None: ...
+    def __reduce__(self) -> Any: ...
     @property
     def _data(self) -> Any: ...
     @property
@@ -3870,6 +4354,41 @@ def D3DXCreateFontIndirect(pDevice: IDirect3DDevice9 | None, pDesc: D3DXFONT_DES
     Python: D3DXCreateFontIndirect(pDevice, pDesc) -> ID3DXFont
     
     -> ID3DXFont for a D3DXFONT_DESC (C: D3DXCreateFontIndirect(dev, &desc, &font))."""
+    ...
+
+def D3DXCreateEffect(pDevice: IDirect3DDevice9 | None, pSrcData: Any, SrcDataLen: int, pDefines: D3DXMACRO | None, pInclude: Any, Flags: int, pPool: ID3DXEffectPool | None) -> tuple[ID3DXEffect, ID3DXBuffer]:
+    """D3D9: HRESULT D3DXCreateEffect(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataLen, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+    Python: D3DXCreateEffect(pDevice, pSrcData, SrcDataLen, pDefines, pInclude, Flags, pPool) -> (ID3DXEffect, ID3DXBuffer)
+    
+    (ID3DXEffect, ID3DXBuffer of warnings or None) from effect source in memory."""
+    ...
+
+def D3DXCreateEffectEx(pDevice: IDirect3DDevice9 | None, pSrcData: Any, SrcDataLen: int, pDefines: D3DXMACRO | None, pInclude: Any, pSkipConstants: str, Flags: int, pPool: ID3DXEffectPool | None) -> tuple[ID3DXEffect, ID3DXBuffer]:
+    """D3D9: HRESULT D3DXCreateEffectEx(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataLen, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, LPCSTR pSkipConstants, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+    Python: D3DXCreateEffectEx(pDevice, pSrcData, SrcDataLen, pDefines, pInclude, pSkipConstants, Flags, pPool) -> (ID3DXEffect, ID3DXBuffer)
+    
+    D3DXCreateEffect with pSkipConstants: parameters (by name, separated by ';') whose shader
+    constants the effect does not set."""
+    ...
+
+def D3DXCreateEffectFromFile(pDevice: IDirect3DDevice9 | None, pSrcFile: str, pDefines: D3DXMACRO | None, pInclude: Any, Flags: int, pPool: ID3DXEffectPool | None) -> tuple[ID3DXEffect, ID3DXBuffer]:
+    """D3D9: HRESULT D3DXCreateEffectFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+    Python: D3DXCreateEffectFromFile(pDevice, pSrcFile, pDefines, pInclude, Flags, pPool) -> (ID3DXEffect, ID3DXBuffer)
+    
+    (ID3DXEffect, ID3DXBuffer of warnings or None) from an .fx file; `#include "x"` is read
+    beside it unless an include handler is given; a missing file is D3DXERR_INVALIDDATA."""
+    ...
+
+def D3DXCreateEffectFromFileEx(pDevice: IDirect3DDevice9 | None, pSrcFile: str, pDefines: D3DXMACRO | None, pInclude: Any, pSkipConstants: str, Flags: int, pPool: ID3DXEffectPool | None) -> tuple[ID3DXEffect, ID3DXBuffer]:
+    """D3D9: HRESULT D3DXCreateEffectFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, LPCSTR pSkipConstants, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+    Python: D3DXCreateEffectFromFileEx(pDevice, pSrcFile, pDefines, pInclude, pSkipConstants, Flags, pPool) -> (ID3DXEffect, ID3DXBuffer)"""
+    ...
+
+def D3DXCreateEffectPool() -> ID3DXEffectPool:
+    """D3D9: HRESULT D3DXCreateEffectPool([out] LPD3DXEFFECTPOOL* ppPool)
+    Python: D3DXCreateEffectPool() -> ID3DXEffectPool
+    
+    A new ID3DXEffectPool (the out-parameter returned)."""
     ...
 
 def DirectInput8Create(hinst: Any, dwVersion: int, riidltf: Any, pUnkOuter: Any = ...) -> Any:

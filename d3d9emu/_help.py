@@ -208,7 +208,80 @@ HRESULT SetMatrix(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMAT
 HRESULT SetMatrixArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX* pMatrix, UINT Count)
 HRESULT SetMatrixTranspose(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX* pMatrix)
 HRESULT SetMatrixTransposeArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX* pMatrix, UINT Count)
+HRESULT SetMatrixPointerArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX** ppMatrix, UINT Count)
+HRESULT SetMatrixTransposePointerArray(LPDIRECT3DDEVICE9 pDevice, D3DXHANDLE hConstant, CONST D3DXMATRIX** ppMatrix, UINT Count)
 LPCVOID GetShaderConstantsBufferPointer()
+""",
+    "ID3DXEffect": _UNKNOWN + """
+HRESULT GetDesc([out] D3DXEFFECT_DESC* pDesc)
+HRESULT GetParameterDesc(D3DXHANDLE hParameter, [out] D3DXPARAMETER_DESC* pDesc)
+HRESULT GetTechniqueDesc(D3DXHANDLE hTechnique, [out] D3DXTECHNIQUE_DESC* pDesc)
+HRESULT GetPassDesc(D3DXHANDLE hPass, [out] D3DXPASS_DESC* pDesc)
+HRESULT GetFunctionDesc(D3DXHANDLE hFunction, [out] D3DXFUNCTION_DESC* pDesc)
+D3DXHANDLE GetParameter(D3DXHANDLE hParameter, UINT Index)
+D3DXHANDLE GetParameterByName(D3DXHANDLE hParameter, LPCSTR pName)
+D3DXHANDLE GetParameterBySemantic(D3DXHANDLE hParameter, LPCSTR pSemantic)
+D3DXHANDLE GetParameterElement(D3DXHANDLE hParameter, UINT Index)
+D3DXHANDLE GetTechnique(UINT Index)
+D3DXHANDLE GetTechniqueByName(LPCSTR pName)
+D3DXHANDLE GetPass(D3DXHANDLE hTechnique, UINT Index)
+D3DXHANDLE GetPassByName(D3DXHANDLE hTechnique, LPCSTR pName)
+D3DXHANDLE GetFunction(UINT Index)
+D3DXHANDLE GetFunctionByName(LPCSTR pName)
+D3DXHANDLE GetAnnotation(D3DXHANDLE hObject, UINT Index)
+D3DXHANDLE GetAnnotationByName(D3DXHANDLE hObject, LPCSTR pName)
+HRESULT SetValue(D3DXHANDLE hParameter, LPCVOID pData, UINT Bytes)
+HRESULT GetValue(D3DXHANDLE hParameter, [out] LPVOID pData, UINT Bytes)
+HRESULT SetBool(D3DXHANDLE hParameter, BOOL b)
+HRESULT GetBool(D3DXHANDLE hParameter, [out] BOOL* pb)
+HRESULT SetBoolArray(D3DXHANDLE hParameter, CONST BOOL* pb, UINT Count)
+HRESULT GetBoolArray(D3DXHANDLE hParameter, [out] BOOL* pb, UINT Count)
+HRESULT SetInt(D3DXHANDLE hParameter, INT n)
+HRESULT GetInt(D3DXHANDLE hParameter, [out] INT* pn)
+HRESULT SetIntArray(D3DXHANDLE hParameter, CONST INT* pn, UINT Count)
+HRESULT GetIntArray(D3DXHANDLE hParameter, [out] INT* pn, UINT Count)
+HRESULT SetFloat(D3DXHANDLE hParameter, FLOAT f)
+HRESULT GetFloat(D3DXHANDLE hParameter, [out] FLOAT* pf)
+HRESULT SetFloatArray(D3DXHANDLE hParameter, CONST FLOAT* pf, UINT Count)
+HRESULT GetFloatArray(D3DXHANDLE hParameter, [out] FLOAT* pf, UINT Count)
+HRESULT SetVector(D3DXHANDLE hParameter, CONST D3DXVECTOR4* pVector)
+HRESULT GetVector(D3DXHANDLE hParameter, [out] D3DXVECTOR4* pVector)
+HRESULT SetVectorArray(D3DXHANDLE hParameter, CONST D3DXVECTOR4* pVector, UINT Count)
+HRESULT GetVectorArray(D3DXHANDLE hParameter, [out] D3DXVECTOR4* pVector, UINT Count)
+HRESULT SetMatrix(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix)
+HRESULT GetMatrix(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix)
+HRESULT SetMatrixArray(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix, UINT Count)
+HRESULT GetMatrixArray(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix, UINT Count)
+HRESULT SetMatrixPointerArray(D3DXHANDLE hParameter, CONST D3DXMATRIX** ppMatrix, UINT Count)
+HRESULT GetMatrixPointerArray(D3DXHANDLE hParameter, [out] D3DXMATRIX** ppMatrix, UINT Count)
+HRESULT SetMatrixTranspose(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix)
+HRESULT GetMatrixTranspose(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix)
+HRESULT SetMatrixTransposeArray(D3DXHANDLE hParameter, CONST D3DXMATRIX* pMatrix, UINT Count)
+HRESULT GetMatrixTransposeArray(D3DXHANDLE hParameter, [out] D3DXMATRIX* pMatrix, UINT Count)
+HRESULT SetMatrixTransposePointerArray(D3DXHANDLE hParameter, CONST D3DXMATRIX** ppMatrix, UINT Count)
+HRESULT GetMatrixTransposePointerArray(D3DXHANDLE hParameter, [out] D3DXMATRIX** ppMatrix, UINT Count)
+HRESULT SetString(D3DXHANDLE hParameter, LPCSTR pString)
+HRESULT GetString(D3DXHANDLE hParameter, [out] LPCSTR* ppString)
+HRESULT SetTexture(D3DXHANDLE hParameter, LPDIRECT3DBASETEXTURE9 pTexture)
+HRESULT GetTexture(D3DXHANDLE hParameter, [out] LPDIRECT3DBASETEXTURE9* ppTexture)
+HRESULT GetPixelShader(D3DXHANDLE hParameter, [out] LPDIRECT3DPIXELSHADER9* ppPShader)
+HRESULT GetVertexShader(D3DXHANDLE hParameter, [out] LPDIRECT3DVERTEXSHADER9* ppVShader)
+HRESULT GetPool([out] LPD3DXEFFECTPOOL* ppPool)
+HRESULT SetTechnique(D3DXHANDLE hTechnique)
+D3DXHANDLE GetCurrentTechnique()
+HRESULT ValidateTechnique(D3DXHANDLE hTechnique)
+HRESULT FindNextValidTechnique(D3DXHANDLE hTechnique, [out] D3DXHANDLE* pTechnique)
+BOOL IsParameterUsed(D3DXHANDLE hParameter, D3DXHANDLE hTechnique)
+HRESULT Begin([out] UINT* pPasses, DWORD Flags)
+HRESULT BeginPass(UINT Pass)
+HRESULT CommitChanges()
+HRESULT EndPass()
+HRESULT End()
+HRESULT GetDevice([out] LPDIRECT3DDEVICE9* ppDevice)
+HRESULT OnLostDevice()
+HRESULT OnResetDevice()
+HRESULT GetStateManager([out] LPD3DXEFFECTSTATEMANAGER* ppManager)
+HRESULT CloneEffect(LPDIRECT3DDEVICE9 pDevice, [out] LPD3DXEFFECT* ppEffect)
 """,
     "IDirectInput8": _UNKNOWN + """
 HRESULT CreateDevice(REFGUID rguid, [out] LPDIRECTINPUTDEVICE8* lplpDirectInputDevice, LPUNKNOWN pUnkOuter)
@@ -275,6 +348,11 @@ HRESULT D3DXCreateTeapot(LPDIRECT3DDEVICE9 pDevice, [out] LPD3DXMESH* ppMesh, LP
 HRESULT D3DXComputeNormals(LPD3DXBASEMESH pMesh, CONST DWORD* pAdjacency)
 HRESULT D3DXCreateFont(LPDIRECT3DDEVICE9 pDevice, INT Height, UINT Width, UINT Weight, UINT MipLevels, BOOL Italic, DWORD CharSet, DWORD OutputPrecision, DWORD Quality, DWORD PitchAndFamily, LPCSTR pFaceName, [out] LPD3DXFONT* ppFont)
 HRESULT D3DXCreateFontIndirect(LPDIRECT3DDEVICE9 pDevice, CONST D3DXFONT_DESC* pDesc, [out] LPD3DXFONT* ppFont)
+HRESULT D3DXCreateEffect(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataLen, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+HRESULT D3DXCreateEffectEx(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataLen, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, LPCSTR pSkipConstants, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+HRESULT D3DXCreateEffectFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+HRESULT D3DXCreateEffectFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, LPCSTR pSkipConstants, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
+HRESULT D3DXCreateEffectPool([out] LPD3DXEFFECTPOOL* ppPool)
 """,
 }
 
@@ -366,8 +444,10 @@ def _out_name(ctype):
     base = t.rstrip("*").strip()
     if base.startswith("LP") and base[2:].startswith(("D3DX", "DIRECT")):
         base = {"LPD3DXBUFFER": "ID3DXBuffer", "LPD3DXMESH": "ID3DXMesh", "LPD3DXFONT": "ID3DXFont",
-                "LPD3DXCONSTANTTABLE": "ID3DXConstantTable", "LPDIRECTINPUTDEVICE8": "IDirectInputDevice8"
-                }.get(base, base)
+                "LPD3DXCONSTANTTABLE": "ID3DXConstantTable", "LPDIRECTINPUTDEVICE8": "IDirectInputDevice8",
+                "LPD3DXEFFECT": "ID3DXEffect", "LPD3DXEFFECTPOOL": "ID3DXEffectPool",
+                "LPDIRECT3DDEVICE9": "IDirect3DDevice9", "LPDIRECT3DPIXELSHADER9": "IDirect3DPixelShader9",
+                "LPDIRECT3DVERTEXSHADER9": "IDirect3DVertexShader9"}.get(base, base)
     return python_type(base, out=True)
 
 
@@ -391,12 +471,13 @@ def python_type(ctype, out=False):
         return "str"
     if base in ("void", "LPVOID", "LPCVOID", "PVOID", "HWND", "HANDLE", "HMONITOR", "HDC", "HINSTANCE", "REFIID",
                 "REFGUID", "LPUNKNOWN", "LPD3DXINCLUDE", "LPD3DXSPRITE", "RGNDATA", "D3DGAMMARAMP", "PALETTEENTRY",
-                "LPCDIDATAFORMAT", "LPRECT"):
+                "LPCDIDATAFORMAT", "LPRECT", "LPDIRECT3DBASETEXTURE9", "LPD3DXEFFECTSTATEMANAGER"):
         return "Any" if base != "LPRECT" else "RECT | None"
     names = {"LPDIRECT3DDEVICE9": "IDirect3DDevice9", "LPDIRECT3DSURFACE9": "IDirect3DSurface9",
              "LPD3DXBASEMESH": "ID3DXMesh", "LPD3DXMESH": "ID3DXMesh", "LPD3DXBUFFER": "ID3DXBuffer",
              "LPD3DXFONT": "ID3DXFont", "LPD3DXCONSTANTTABLE": "ID3DXConstantTable",
-             "LPDIRECTINPUTDEVICE8": "IDirectInputDevice8", "D3DCAPS9": "D3DCAPS9"}
+             "LPDIRECTINPUTDEVICE8": "IDirectInputDevice8", "D3DCAPS9": "D3DCAPS9",
+             "LPD3DXEFFECT": "ID3DXEffect", "LPD3DXEFFECTPOOL": "ID3DXEffectPool"}
     base = names.get(base, base)
     if base == "DWORD" and ptr:
         return "Any"

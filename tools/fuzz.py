@@ -1,5 +1,5 @@
 """The project's fuzzer: seeded random calls over the whole API surface, each batch in a child
-process (not a test; the suite runs a short seeded run in tests/unit/test_fuzz.py).
+process (not a test; the suite runs a short seeded run in tests/unit/test_api_fuzz.py).
 
     python tools/fuzz.py --calls 1000000 [--seed 0] [--batch 2000] [--jobs 2] [--timeout 60]
     python tools/fuzz.py --replay finding.json          # re-run a shrunk reproducer

@@ -1,21 +1,11 @@
 """Any program as a scene: record a run's Clears and draws (the samples, for instance)."""
-import importlib.util
-import os
-
 import numpy as np
 
 from .._ffi import ffi, lib
 from .. import device as device_module
 from ..ref.fetch import Inputs, fetch_element
 from ..ref.pipeline import vertex_count
-from .scene import Draw, Scene, ShaderCode
-
-# samples/ of the checkout this package belongs to, else the copy an installed package ships
-# (setup.py puts samples/ into the wheel as d3d9emu/_samples)
-_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-_SAMPLES = os.path.join(os.path.dirname(_PACKAGE), "samples")
-if not os.path.isdir(_SAMPLES):
-    _SAMPLES = os.path.join(_PACKAGE, "_samples")
+from .scene import Draw, Scene, ShaderCode, Text
 
 
 class _Recorder:
@@ -48,6 +38,16 @@ class _Recorder:
         snap = self._state(dev)
         if snap is not None:
             self.items.append(_recorded_draw(snap, desc))
+
+    def text(self, dev, desc, text, rect, fmt, color):
+        """ID3DXFont::DrawText (d3d9emu/d3dx/font.py reports it): limited, like Clear, to the
+        viewport and the scissor rectangle."""
+        snap = self._state(dev)
+        if snap is not None:
+            self.items += [("SetViewport", snap.viewport), ("SetScissorRect", snap.scissor),
+                           ("SetRenderState", lib.D3DRS_SCISSORTESTENABLE,
+                            snap.render_states[lib.D3DRS_SCISSORTESTENABLE]),
+                           Text(desc, text, rect, fmt, color)]
 
 
 def _matrix(m):
@@ -141,7 +141,8 @@ def capture(run, name):
     fetch produced (FLOAT4, FLOAT1 for PSIZE), so both devices read exactly what they read in
     the original program; with a shader bound, every element of the declaration is stored that
     way (shaders read them by semantic) and the shaders and their constants are recorded too;
-    each Clear is replayed with the viewport and scissor it ran with.
+    each Clear is replayed with the viewport and scissor it ran with, and so is each
+    ID3DXFont::DrawText (a ``Text`` item).
     Only the last device's draws into its first back buffer are kept."""
     recorder = _Recorder()
     previous = device_module.set_recorder(recorder)
@@ -153,7 +154,7 @@ def capture(run, name):
         raise ValueError("%s drew nothing" % name)
     draws, pending = [], []
     for item in recorder.items:
-        if isinstance(item, Draw):
+        if isinstance(item, (Draw, Text)):
             item.calls = pending + item.calls
             draws.append(item)
             pending = []
@@ -165,14 +166,13 @@ def capture(run, name):
 
 
 def sample_scene(name):
-    """A sample of samples/ (e.g. "color_cube") captured as a Scene (see ``capture``)."""
-    spec = importlib.util.spec_from_file_location("sample_" + name, os.path.join(_SAMPLES, name + ".py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    """A textbook sample (d3d9emu.samples, e.g. "color_cube") captured as a Scene (see
+    ``capture``)."""
+    from .. import samples
+    module = samples.load(name)
     return capture(lambda: module.main(["--out", ""]), "sample_" + name)
 
 
 def sample_names():
-    if not os.path.isdir(_SAMPLES):
-        return []
-    return sorted(f[:-3] for f in os.listdir(_SAMPLES) if f.endswith(".py") and not f.startswith("_"))
+    from .. import samples
+    return samples.names()

@@ -1,93 +1,57 @@
-"""D3D9 shader arithmetic for constant folding, in float32, by the rules both executors obey
-(docs/shader-arithmetic.md). Each rule is implemented once, in d3d9emu/shader/rules.py (the
-reference device's executor uses the same functions on float64 arrays); these are its scalar
-float32 forms:
+"""Constant folding in float32 by the D3D9 arithmetic rules (docs/shader-arithmetic.md).
 
-- `rcp(0)` and `rsq(0)` are FLT_MAX (R4, R5); `rsq` takes |x|.
-- `0 * x` is 0 for every x, inf and NaN included (R2, the legacy multiply).
-- `pow(x, y)` is |x|^y with pow(x, 0) = 1 and pow(0, y < 0) = +inf (R8).
-- `max(a, b)` is a >= b ? a : b and `min(a, b)` is a < b ? a : b (R9).
-- `log2(0)` is -FLT_MAX (R7); values below 2^-126 in magnitude flush to 0 (R1).
-A fold whose result is not finite is reported, not folded (vkd3d: infinities and NaNs are not
-allowed by the shader model).
+The rules themselves live once in `d3d9emu.shader.rules` (shared with the reference
+executor); this module evaluates one IR op on constant components with them, in float32,
+the precision the executors compute in. A fold whose result is not finite is reported by the
+caller, not folded (vkd3d: infinities and NaNs are not allowed by the shader model).
 """
 import math
 
 import numpy as np
 
-from ..shader import rules
+from ..shader import rules as R
 
-FLT_MAX = rules.FLT_MAX
-
-
-def _s(x):
-    return np.float32(x)
-
-
-def _out(v):
-    return float(np.asarray(v).reshape(-1)[0]) if np.ndim(v) else float(v)
+FLT_MAX = R.FLT_MAX
 
 
 def f32(x):
+    """A Python float rounded to float32 and flushed by R1."""
     with np.errstate(all="ignore"):
-        return _out(rules.fix(np.float32(x)))
-
-
-def mul(a, b):
-    return _out(rules.mul(_s(a), _s(b)))
-
-
-def add(a, b):
-    return _out(rules.add(_s(a), _s(b)))
-
-
-def mad(a, b, c):
-    return _out(rules.mad(_s(a), _s(b), _s(c)))
-
-
-def rcp(x):
-    return _out(rules.rcp(_s(x)))
-
-
-def rsq(x):
-    return _out(rules.rsq(_s(x)))
-
-
-def vmax(a, b):
-    return _out(rules.vmax(_s(a), _s(b)))
-
-
-def vmin(a, b):
-    return _out(rules.vmin(_s(a), _s(b)))
-
-
-def pow_(x, y):
-    return _out(rules.pow_(_s(x), _s(y)))
-
-
-def exp2(x):
-    return _out(rules.exp2(_s(x)))
-
-
-def log2(x):
-    return _out(rules.log2(_s(x)))
-
-
-def frc(x):
-    return _out(rules.frc(_s(x)))
-
-
-def slt(a, b):
-    return _out(rules.slt(_s(a), _s(b)))
-
-
-def sge(a, b):
-    return _out(rules.sge(_s(a), _s(b)))
-
-
-def cmp(a, b, c):
-    return _out(rules.cmp(_s(a), _s(b), _s(c)))
+        return float(R.fix(np.float32(x)))
 
 
 def finite(v):
     return math.isfinite(v)
+
+
+_BINARY = {"add": R.add, "mul": R.mul, "pow": R.pow_, "min": R.vmin, "max": R.vmax, "slt": R.slt, "sge": R.sge}
+_UNARY = {"rcp": R.rcp, "rsq": R.rsq, "exp": R.exp2, "log": R.log2, "frc": R.frc, "sat": R.sat}
+
+
+def evaluate(op, consts, n):
+    """The n components of `op` applied to constant operands (lists of floats), as floats."""
+    a = [np.asarray(c, np.float32) for c in consts]
+    if op in ("dp2", "dp3", "dp4"):
+        k = int(op[2])
+        return [float(R.dp(a[0][:k], a[1][:k], k))]
+    if op == "mov":
+        r = a[0]
+    elif op in _BINARY:
+        r = _BINARY[op](a[0], a[1])
+    elif op in _UNARY:
+        r = _UNARY[op](a[0])
+    elif op == "mad":
+        r = R.mad(a[0], a[1], a[2])
+    elif op == "cmp":
+        r = R.cmp(a[0], a[1], a[2])
+    elif op == "lrp":
+        r = R.lrp(a[0], a[1], a[2])
+    elif op == "abs":
+        r = np.abs(a[0])
+    elif op == "sin":
+        r = R.sincos(a[0])[1]
+    elif op == "cos":
+        r = R.sincos(a[0])[0]
+    else:
+        raise KeyError(op)
+    return [float(v) for v in np.asarray(r, np.float32).reshape(-1)[:n]]

@@ -2,10 +2,11 @@
 
 `Ins(op, width, args)`: `args` are `Opnd(ins, swz, neg)` reading components `swz` of another
 instruction's result (an operand as wide as the instruction, or one component broadcast).
-Leaves: 'const' (`values`), 'uniform' (`param`, register offset), 'input' (semantic).
+Leaves: 'const' (`values`), 'uniform' (`param`, register offset), 'input' (semantic),
+'urel' (`param`, register offset, and one argument: the run-time register index added to it).
 'pack' gathers components of several values (`refs`), becoming masked movs.
 
-`Builder` makes instructions with constant folding (the D3D9 rules of `arith`), exact algebraic
+`Builder` makes instructions with constant folding (the D3D9 rules of `d3d9emu.shader.rules`, through `arith`), exact algebraic
 identities (x*1, x+0, x*0 = 0 by the legacy multiply) and hash-consing (CSE); all three are off
 with D3DXSHADER_SKIPOPTIMIZATION. `dce` keeps what the outputs need.
 """
@@ -23,7 +24,7 @@ DOT_OPS = {"dp2": 2, "dp3": 3, "dp4": 4}
 
 class Ins:
     __slots__ = ("op", "width", "args", "values", "param", "offset", "semantic", "refs", "id", "uses",
-                 "loc")
+                 "loc", "n_first", "phis", "lphis")
 
     def __init__(self, op, width, args=(), **kw):
         self.op = op
@@ -130,6 +131,17 @@ class Builder:
             ins = self.emit(Ins("const", len(values), values=tuple(values)))
             self.consts[key] = ins
         return ins
+
+    def rel_leaf(self, param, offset, index_refs):
+        """The register `offset + index` of a uniform, the index known only at run time (one
+        integer-valued component): 'urel', read through the address register."""
+        opnd = self.operand(index_refs)
+        key = ("urel", id(param), offset, opnd.key())
+        ins = self.cse.get(key)
+        if ins is None:
+            ins = self.emit(Ins("urel", 4, [opnd], param=param, offset=offset))
+            self.cse[key] = ins
+        return [Ref(ins, i) for i in range(4)]
 
     def leaf(self, op, width, **kw):
         key = (op, kw.get("param") and id(kw.get("param")), kw.get("offset"), kw.get("semantic"))
@@ -238,62 +250,7 @@ class Builder:
 
 
 def _evaluate(op, c, n):
-    A = arith
-    if op in DOT_OPS:
-        k = DOT_OPS[op]
-        s = 0.0
-        for i in range(k):
-            s = A.add(s, A.mul(c[0][i], c[1][i]))
-        return [s]
-    out = []
-    for i in range(n):
-        x = [a[i] for a in c]
-        if op == "mov":
-            v = x[0]
-        elif op == "add":
-            v = A.add(x[0], x[1])
-        elif op == "mul":
-            v = A.mul(x[0], x[1])
-        elif op == "mad":
-            v = A.mad(x[0], x[1], x[2])
-        elif op == "rcp":
-            v = A.rcp(x[0])
-        elif op == "rsq":
-            v = A.rsq(x[0])
-        elif op == "exp":
-            v = A.exp2(x[0])
-        elif op == "log":
-            v = A.log2(x[0])
-        elif op == "pow":
-            v = A.pow_(x[0], x[1])
-        elif op == "min":
-            v = A.vmin(x[0], x[1])
-        elif op == "max":
-            v = A.vmax(x[0], x[1])
-        elif op == "slt":
-            v = A.slt(x[0], x[1])
-        elif op == "sge":
-            v = A.sge(x[0], x[1])
-        elif op == "cmp":
-            v = A.cmp(x[0], x[1], x[2])
-        elif op == "frc":
-            v = A.frc(x[0])
-        elif op == "abs":
-            v = abs(x[0])
-        elif op == "sin":
-            import math
-            v = A.f32(math.sin(x[0]))
-        elif op == "cos":
-            import math
-            v = A.f32(math.cos(x[0]))
-        elif op == "lrp":
-            v = A.add(A.mul(x[0], x[1]), A.mul(A.add(1.0, -x[0]), x[2]))
-        elif op == "sat":
-            v = 0.0 if x[0] != x[0] else min(max(x[0], 0.0), 1.0)
-        else:
-            raise KeyError(op)
-        out.append(v)
-    return out
+    return arith.evaluate(op, c, n)
 
 
 def live_code(code, roots):

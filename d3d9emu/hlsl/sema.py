@@ -9,6 +9,7 @@ import math
 
 from . import ast as A
 from . import types as T
+from .._ffi import lib
 from .parser import BUILTIN_TYPES
 
 PROFILES = {"vs_1_1": ("vs", 1, 1), "vs_2_0": ("vs", 2, 0), "vs_2_a": ("vs", 2, 1), "vs_2_x": ("vs", 2, 1),
@@ -64,8 +65,9 @@ def _float_like(t):
 
 
 class Sema:
-    def __init__(self, diags):
+    def __init__(self, diags, compatibility=False):
         self.diags = diags
+        self.compatibility = compatibility      # D3DXSHADER_ENABLE_BACKWARDS_COMPATIBILITY
         self.scopes = [{}]
         self.types = {}
         self.module = None
@@ -204,10 +206,7 @@ class Sema:
         static = "static" in d.storage
         const = "const" in d.storage or "const" in d.type.modifiers
         sym = Symbol("global", d.name, t, d, const=const and static)
-        for a in d.annotations:
-            a.resolved_type = self.resolve_type(a.type, a.dims)
-            if a.init is not None:
-                self.expr(a.init)
+        self.annotations(d.annotations)
         if isinstance(d.init, A.SamplerState):
             if not (isinstance(t, T.Object) and t.name.startswith("sampler")):
                 self.diags.error(d.init.loc, "X3017", "cannot convert from 'sampler_state' to '%s'" % t)
@@ -215,6 +214,8 @@ class Sema:
                 self.state_value(s)
         elif d.init is not None:
             if isinstance(t, T.Array) and t.n == 0 and isinstance(d.init, A.InitList):
+                for it in _leaves(d.init):
+                    self.expr(it)
                 n = _count_leaves(d.init)
                 per = t.elem.components() or 1
                 t = d.resolved_type = T.Array(t.elem, max(1, n // per))
@@ -242,10 +243,13 @@ class Sema:
 
     def initializer(self, init, t):
         if isinstance(init, A.InitList):
-            n = _count_leaves(init)
             for it in _leaves(init):
-                self.expr(it)
+                if it.type is None:
+                    self.expr(it)
+            n = _count_leaves(init)
             want = t.components() if not isinstance(t, T.Error) else n
+            if isinstance(t, T.Array) and isinstance(t.elem, T.Object):
+                want = t.n          # an array of strings or shaders: one item each
             if n != want:
                 self.diags.error(init.loc, "X3017", "initializer does not match type")
             return
@@ -312,13 +316,17 @@ class Sema:
                 visit(f, [f])
 
     # ---- effects ---------------------------------------------------------------------------
+    def annotations(self, decls):
+        for a in decls:
+            a.resolved_type = self.resolve_type(a.type, a.dims)
+            if a.init is not None:
+                self.initializer(a.init, a.resolved_type)
+
     def technique(self, t):
         self.module.techniques.append(t)
-        for a in t.annotations:
-            a.resolved_type = self.resolve_type(a.type, a.dims)
+        self.annotations(t.annotations)
         for p in t.passes:
-            for a in p.annotations:
-                a.resolved_type = self.resolve_type(a.type, a.dims)
+            self.annotations(p.annotations)
             for s in p.states:
                 self.state_value(s)
 
@@ -338,6 +346,9 @@ class Sema:
             if sym is not None and sym.kind == "global":
                 v.symbol = sym
                 v.type = sym.type
+        elif isinstance(v, A.InitList):
+            for it in _leaves(v):
+                self.expr(it, allow_unknown=True)
         elif v is not None:
             self.expr(v, allow_unknown=True)
 
@@ -627,6 +638,11 @@ class Sema:
                 return
             if sym.const:
                 self.diags.error(e.loc, "X3025", "l-value specifies const object")
+            elif sym.uniform and not self.compatibility:
+                # fxc: a uniform global is read-only in the shader unless compatibility mode
+                # (D3DXSHADER_ENABLE_BACKWARDS_COMPATIBILITY) makes it a modifiable copy
+                self.diags.error(e.loc, "X3025", "global variables are implicitly constant, enable "
+                                                 "compatibility mode to allow modification")
             return
         if isinstance(e, A.Member):
             if e.swizzle is not None and len(set(e.swizzle)) != len(e.swizzle):
@@ -1044,8 +1060,8 @@ _reg("tex1Dgrad tex2Dgrad tex3Dgrad texCUBEgrad", 4, _tex(4))
 _reg("clip", 1, lambda s, e, ts: T.VOID)
 
 
-def analyze(program, diags):
-    return Sema(diags).analyze(program)
+def analyze(program, diags, flags=0):
+    return Sema(diags, bool(flags & lib.D3DXSHADER_ENABLE_BACKWARDS_COMPATIBILITY)).analyze(program)
 
 
 # ---- entry points ----------------------------------------------------------------------------

@@ -1,4 +1,5 @@
-"""Fixtures of the golden-image tests: the samples rendered on the test's device type."""
+"""Fixtures of the golden-image tests: the samples rendered on the test's device type, and their
+golden images compared through the d3d9emu.testing plugin's ``assert_frame``."""
 import pytest
 
 import golden
@@ -13,7 +14,15 @@ def sample(devtype):
 
 
 @pytest.fixture
-def update(request, devtype):
-    """pytest --update-golden rewrites the golden images from the C device's frames (the REF run
-    of the same test then compares against them)."""
-    return request.config.getoption("--update-golden") and devtype == D3DDEVTYPE_HAL
+def matches_golden(assert_frame, devtype, request):
+    """matches_golden(frame, name, tolerance, max_bad_fraction=0): expected/<name>.png against
+    the frame (at most ``tolerance`` per channel, every pixel unless max_bad_fraction allows
+    some). pytest --d3d9emu-update-goldens rewrites the images from the C device's frames; the
+    REF run of the same test compares against them. A test marked ref_only (a shader sample
+    while the C device does not run shaders) writes them from the reference device's."""
+    writes = devtype == D3DDEVTYPE_HAL or request.node.get_closest_marker("ref_only") is not None
+
+    def check(frame, name, tolerance, max_bad_fraction=0.0):
+        assert_frame(frame, "expected/%s.png" % name, tol=tolerance, max_bad_fraction=max_bad_fraction,
+                     update=None if writes else False)
+    return check
