@@ -157,3 +157,65 @@ def c_int(value, name):
             raise TypeError("%s must be a finite number, not %r" % (name, value))
         return int(value)
     return to_int(value, name)
+
+
+def number_array(value, name, integral=False):
+    """The values of a FLOAT* / INT* / BOOL* array argument (the effect and constant-table
+    setters) as a flat list of Python numbers: a sequence or numpy array of numbers, a ctypes
+    structure or array (C passes ``(float*)&vector``: its bytes are read as float32, or int32
+    when ``integral``), or one number. Strings, bytes, None and objects are TypeErrors naming
+    the parameter; a non-finite float where an integer goes is a TypeError; an integer beyond
+    32 bits is D3DERR_INVALIDCALL. Integers wrap to INT as C's conversion does."""
+    import ctypes
+    if value is None or isinstance(value, (str, bytes, bytearray)):
+        raise TypeError("%s must be a sequence or array of numbers, not %s" % (name, _type_name(value)))
+    if (isinstance(value, (list, tuple)) and value
+            and all(isinstance(v, (ctypes.Structure, ctypes.Array)) for v in value)):
+        # an array of structures ((float*)matrices in C): their values one after the other
+        return [x for v in value for x in number_array(v, name, integral)]
+    if isinstance(value, (ctypes.Structure, ctypes.Array)):
+        raw = memoryview(value).cast("B")
+        arr = np.frombuffer(raw[:len(raw) // 4 * 4], np.int32 if integral else np.float32)
+    else:
+        try:
+            arr = np.asarray(value)
+        except (TypeError, ValueError):
+            raise TypeError("%s must be a sequence or array of numbers, not %s" % (name, _type_name(value))) from None
+        if arr.dtype.kind not in "biuf":
+            raise TypeError("%s must be a sequence or array of numbers, not %s" % (name, _type_name(value)))
+    arr = arr.ravel()
+    if not integral:
+        with np.errstate(all="ignore"):
+            return [float(x) for x in arr.astype(np.float64)]
+    if arr.dtype.kind == "f":
+        if not np.isfinite(arr).all():
+            raise TypeError("%s must hold integers, not a non-finite float" % name)
+        arr = np.trunc(arr)
+    out = [int(x) for x in arr]
+    if out and not (-0x80000000 <= min(out) and max(out) <= _U32):
+        raise invalid_call("%s holds a value that does not fit a 32-bit integer" % name)
+    return [v - (1 << 32) if v > 0x7FFFFFFF else v for v in out]
+
+
+def float_vector(value, count, name):
+    """At least ``count`` floats of a vector or matrix argument (a D3DXVECTOR4, D3DXMATRIX,
+    numpy array or sequence); the first ``count`` are returned."""
+    vals = number_array(value, name)
+    if len(vals) < count:
+        raise TypeError("%s must hold at least %d floats (a %s), it holds %d"
+                        % (name, count, "D3DXMATRIX" if count == 16 else "D3DXVECTOR4", len(vals)))
+    return vals[:count]
+
+
+def items(value, count, name):
+    """The first ``count`` items of an array-of-structures argument (SetMatrixArray's pMatrix,
+    SetVectorArray's pVector): a sequence, a numpy array of rows, or one structure (C passes a
+    pointer to the first item)."""
+    import ctypes
+    if isinstance(value, ctypes.Structure):
+        value = [value]
+    if value is None or isinstance(value, (str, bytes, bytearray)) or not hasattr(value, "__len__"):
+        raise TypeError("%s must be a sequence of structures, not %s" % (name, _type_name(value)))
+    if len(value) < count:
+        raise invalid_call("%s holds %d items; Count is %d" % (name, len(value), count))
+    return [value[i] for i in range(count)]

@@ -12,8 +12,13 @@ None, lists, wrong structures, buffers of the wrong size - and, most of the time
 values, so that the calls reach past the first check. Shader bytecode (random programs from
 d3d9emu.shader.generate, bit-flipped and truncated), assembler text and HLSL source (the
 samples' effects, mutated) go through CreateVertexShader / CreatePixelShader /
-D3DXAssembleShader / D3DXDisassembleShader / D3DXCompileShader, and draws run with the shaders
-bound on the REF device.
+D3DXAssembleShader / D3DXDisassembleShader / D3DXCompileShader / D3DXCreateEffect[Ex], and
+draws run with the shaders bound (on the REF device, and on the HAL in a fifth of the batches,
+which refuses them until its VM is integrated). Each pool holds two of the samples' effects, a
+constant table and an effect pool; the ID3DXEffect and ID3DXConstantTable methods are called
+with their handles (parameters, members, elements, annotations, techniques, passes, functions,
+constants - some of the other effect's), their names, values of every shape, Begin/BeginPass/
+EndPass/End in any order. --stats FILE writes the results of every method and function.
 
 Every call is classified: ok, D3DError, a clear TypeError/ValueError (its message names a
 parameter of the call), another exception (a finding), a crash (the child died) or a hang (no
@@ -48,7 +53,10 @@ EDGE_INTS = [0, 1, 2, 3, 4, 7, 16, 255, 256, 65535, 65536, -1, -2, -2 ** 31, -2 
 EDGE_FLOATS = ["nan", "inf", "-inf", 0.0, -0.0, 1.0, -1.0, 0.5, 1e-45, 1e-38, 3.4028235e38, 1e39, 1e308, -1e300]
 NP_INTS = ["int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64"]
 NP_FLOATS = ["float16", "float32", "float64"]
-OBJECT_KINDS = ["device", "vb", "ib", "decl", "surface", "rt", "ds", "mesh", "vs", "ps", "sb", "buffer", "font"]
+OBJECT_KINDS = ["device", "vb", "ib", "decl", "surface", "rt", "ds", "mesh", "vs", "ps", "sb", "buffer", "font",
+                "effect", "ctab", "epool"]
+HANDLE_KINDS = ["param", "tech", "pass", "func", "annot", "const"]
+PROFILES = ["vs_1_1", "vs_2_0", "vs_2_a", "vs_3_0", "ps_2_0", "ps_2_b", "ps_3_0", "ps_1_4", "fx_2_0", "tx_1_0", "xx_9_9"]
 STRUCTS = ["D3DMATERIAL9", "D3DLIGHT9", "D3DVIEWPORT9", "RECT", "D3DRECT", "D3DXMATRIX", "D3DXVECTOR3",
            "D3DXVECTOR4", "D3DXVECTOR2", "D3DXCOLOR", "D3DXQUATERNION", "D3DXPLANE", "D3DPRESENT_PARAMETERS",
            "D3DVERTEXELEMENT9", "D3DXFONT_DESC"]
@@ -112,10 +120,13 @@ class ArgGen:
 
     def plausible(self, name, kind):
         r = self.rng
+        special = self.effect_arg(name, kind)
+        if special is not None:
+            return special
         if name in DOMAINS and DOMAINS[name] is not None:
             return ["i", r.choice(DOMAINS[name])]
         if name == "State":
-            if kind == "transform":
+            if "Transform" in kind:
                 return ["i", r.choice([2, 3, 256, 257, 16, 23, 0, 511, 512])]
             return ["c", r.choice(self.consts["D3DRS_"])]
         if name == "Value":
@@ -138,6 +149,76 @@ class ArgGen:
         if name in FLOAT_NAMES or name[:1].islower():
             return ["f", r.choice([0.0, 0.5, 1.0, 2.0, -1.0, 10.0, 3.14159])]
         return ["i", r.choice([0, 1, 2, 3, 4, 16, 64])]
+
+    def effect_arg(self, name, kind):
+        """Plausible arguments of the effect and constant-table API and of the HLSL entry points
+        (handles of the pool's effects, their names, values of the parameters' sizes)."""
+        r = self.rng
+        if name in ("hParameter", "hConstant", "hObject", "hTechnique", "hPass", "hFunction"):
+            k = r.random()
+            if k < 0.12:
+                return ["n"]
+            if k < 0.3:
+                return ["hname", r.randrange(64)]
+            want = {"hParameter": "param", "hConstant": "const", "hTechnique": "tech", "hPass": "pass",
+                    "hFunction": "func"}.get(name)
+            if want is None or r.random() < 0.15:
+                want = r.choice(HANDLE_KINDS)
+            return ["h", want, r.randrange(64)]
+        if name in ("pName", "pSemantic"):
+            return ["hname", r.randrange(64)] if r.random() < 0.7 else ["s", r.choice(["", "POSITION", "x", "P0"])]
+        if name in ("Pass",):
+            return ["i", r.choice([0, 0, 1, 2])]
+        if name == "SrcDataLen":
+            return ["srclen"] if r.random() < 0.7 else r.choice([["n"], ["i", 0], ["i", 10], ["i", 2 ** 40]])
+        if name == "pSrcData":
+            if "Assemble" in kind:
+                return ["asm", r.randrange(10 ** 6), r.randrange(4)] if r.random() < 0.9 else \
+                    ["hlsl", r.randrange(50), r.randrange(4)]
+            if "Effect" in kind or "Compile" in kind:
+                return ["hlsl", r.randrange(50), r.choice([0, 0, 1, 2, 3])]     # intact half the time
+            return None
+        if name == "pFunctionName":
+            return ["entry", r.randrange(50), r.randrange(4)] if r.random() < 0.85 else ["s", r.choice(["", "main"])]
+        if name == "pProfile":
+            return ["profile", r.randrange(50), r.randrange(4)] if r.random() < 0.7 else ["s", r.choice(PROFILES)]
+        if name in ("pDefines", "pInclude", "pSkipConstants", "pPool", "pComments"):
+            k = r.random()
+            if k < 0.75:
+                return ["n"]
+            if name == "pPool":
+                return ["obj", "epool", 0]
+            if name == "pSkipConstants":
+                return ["hname", r.randrange(64)]
+            if name == "pDefines":
+                return ["macros", r.randrange(4)]
+            return self.edge()
+        if name == "pData":
+            return r.choice([["arr", "float32", r.choice([1, 3, 4, 16]), 1.0], ["bytes", r.choice([0, 4, 16, 64, 4096])],
+                             ["st", "D3DXMATRIX", {}], ["st", "D3DXVECTOR4", {}], ["list", [["f", 1.0]] * 4]])
+        if name in ("Bytes", "Count"):
+            return ["i", r.choice([0, 1, 2, 3, 4, 12, 16, 64, 65, 2 ** 31])]
+        if name in ("pb", "pn", "pf"):
+            v = {"pb": ["b", True], "pn": ["i", 3], "pf": ["f", 0.5]}[name]
+            return r.choice([["list", [v] * r.choice([0, 1, 2, 4, 16])], ["arr", "float32", 4, 1.0], ["n"]])
+        if name in ("b", "n"):
+            return r.choice([["i", 0], ["i", 1], ["b", True], ["i", -1]])
+        if name == "pVector":
+            return r.choice([["st", "D3DXVECTOR4", {}], ["list", [["st", "D3DXVECTOR4", {}]] * r.choice([1, 2, 3])],
+                             ["st", "D3DXVECTOR3", {}]])
+        if name == "ppMatrix":
+            return ["list", [["st", "D3DXMATRIX", {}]] * r.choice([0, 1, 2, 4])]
+        if name == "pMatrix" and "Array" in kind:
+            return r.choice([["list", [["st", "D3DXMATRIX", {}]] * r.choice([0, 1, 2, 4])], ["st", "D3DXMATRIX", {}]])
+        if name == "pString":
+            return ["s", r.choice(["", "text", "\x00"])]
+        if name == "pTexture":
+            return ["n"]
+        if name == "pShader" and "Disassemble" in kind:
+            return ["tok", r.choice(["vs", "ps"]), r.randrange(10 ** 6), r.randrange(4)]
+        if name == "EnableColorCode":
+            return ["b", r.random() < 0.2]
+        return None
 
     def pointer(self, name):
         r = self.rng
@@ -195,8 +276,16 @@ class ArgGen:
 
     def args_for(self, params, kind):
         out = []
+        # the compilers' arguments are edge values less often, so more sources get compiled
+        p_edge = 0.05 if kind.startswith(("D3DXCompile", "D3DXCreateEffect", "D3DXAssemble")) else 0.15
         for name in params:
-            out.append(self.edge() if self.rng.random() < 0.15 else self.plausible(name, kind))
+            out.append(self.edge() if self.rng.random() < p_edge else self.plausible(name, kind))
+        # an HLSL entry point and profile coherent with the source, most of the time
+        if "pSrcData" in params and out[params.index("pSrcData")][0] == "hlsl":
+            src = out[params.index("pSrcData")]
+            for i, name in enumerate(params):
+                if out[i][0] in ("entry", "profile"):
+                    out[i] = [out[i][0], src[1], out[i][2]]
         return out
 
 
@@ -212,7 +301,8 @@ def _surface(module):
                "ib": d3d9emu.IDirect3DIndexBuffer9, "decl": d3d9emu.IDirect3DVertexDeclaration9,
                "surface": d3d9emu.IDirect3DSurface9, "mesh": ID3DXMesh, "vs": d3d9emu.IDirect3DVertexShader9,
                "ps": d3d9emu.IDirect3DPixelShader9, "sb": d3d9emu.IDirect3DStateBlock9, "buffer": ID3DXBuffer,
-               "font": ID3DXFont}
+               "font": ID3DXFont, "effect": d3d9emu.ID3DXEffect, "ctab": d3d9emu.ID3DXConstantTable,
+               "epool": d3d9emu.ID3DXEffectPool}
     calls = []
     skip = {"Release", "set_threads", "capture_frames", "Reset"}      # Reset and Release: below, rarely
     for kind, cls in classes.items():
@@ -263,20 +353,18 @@ def make_batch(seed, n):
             w = 0.4
         elif kind == "fn" and ("Shader" in name or "Create" in name):
             w = 3.0
+        elif kind in ("effect", "ctab"):
+            w = 1.5
         weights.append(w)
     dev = {"devtype": rng.choice([1, 1, 1, 2]), "w": rng.choice([1, 2, 17, 64, 200]), "h": rng.choice([1, 3, 16, 48, 150]),
            "fmt": rng.choice([21, 22]), "depth": rng.choice([75, 80, 77, 71, 82, None]),
            "threads": rng.choice([1, 2, 0]), "flags": rng.choice([0x40, 0x20, 0x80, 0x40 | 0x4]),
-           "shaders": rng.random() < 0.5}
+           "shaders": rng.random() < 0.5, "hal_shaders": rng.random() < 0.2}
     calls = []
     for _ in range(n):
         kind, name, params = rng.choices(surface, weights)[0]
         target = ["obj", kind, rng.randrange(2)] if kind != "fn" else ["fn"]
-        kindhint = "transform" if "Transform" in name else ""
-        if name == "DrawPrimitiveUP" or name == "DrawIndexedPrimitiveUP":
-            args = gen.args_for(params, kindhint)
-        else:
-            args = gen.args_for(params, kindhint)
+        args = gen.args_for(params, name)
         calls.append([target, name, args])
     return {"seed": seed, "device": dev, "calls": calls}
 
@@ -374,11 +462,49 @@ def _materialise(a, pool, ctx):
         except Exception:  # noqa: BLE001
             text = "vs_2_0\nmov oPos, v0\n"
         return _mutate_text(text, r, a[2])
+    if t in ("entry", "profile"):
+        pairs = _hlsl_entries(ctx, a[1])
+        if not pairs:
+            return "main" if t == "entry" else "vs_2_0"
+        prof, entry = pairs[a[2] % len(pairs)]
+        return entry if t == "entry" else prof
+    if t == "srclen":
+        return SRCLEN
+    if t == "h":
+        hs = pool.get("h_" + a[1]) or []
+        return hs[a[2] % len(hs)] if hs else None
+    if t == "hname":
+        names = pool.get("h_names") or ["gWVP"]
+        return names[a[1] % len(names)]
+    if t == "macros":
+        M = d3d9emu.D3DXMACRO
+        sets = [[M("X", "1"), M(None, None)], [M("gWVP", "gWorld")], [M("", "")], [None, M("A", None)]]
+        return sets[a[1] % len(sets)]
     if t == "hlsl":
         r = random.Random(a[1])
         srcs = ctx.setdefault("hlsl", _hlsl_sources())
         return _mutate_text(srcs[a[1] % len(srcs)], r, a[2]) if srcs else "float4 main() : COLOR { return 1; }"
     raise ValueError("unknown argument description %r" % (a,))
+
+
+SRCLEN = object()        # SrcDataLen: the length of the call's pSrcData, filled in once it is made
+
+
+def _hlsl_entries(ctx, k):
+    """(profile, entry) pairs of the k-th HLSL source's `compile` statements."""
+    import re
+    srcs = ctx.setdefault("hlsl", _hlsl_sources())
+    if not srcs:
+        return []
+    return re.findall(r"compile\s+(\w+)\s+(\w+)\s*\(", srcs[k % len(srcs)])
+
+
+def _fill_srclen(values, params):
+    if not any(v is SRCLEN for v in values):
+        return values
+    src = values[params.index("pSrcData")] if "pSrcData" in params else None
+    n = len(src.encode() if isinstance(src, str) else src) if isinstance(src, (str, bytes)) else None
+    return [n if v is SRCLEN else v for v in values]
 
 
 def _mutate_tokens(toks, r, mutation):
@@ -471,13 +597,68 @@ def _build_pool(desc):
         except L.D3DError:
             pass
     pool["buffer"] = [L.D3DXCreateBuffer(64)]
-    if d.get("shaders") and d["devtype"] == L.D3DDEVTYPE_REF:
+    _effect_pool(dev, pool, desc["seed"])
+    if d.get("shaders") and (d["devtype"] == L.D3DDEVTYPE_REF or d.get("hal_shaders")):
         # draws with shaders bound (the C device runs them once its VM is integrated)
         if pool["vs"]:
             dev.SetVertexShader(pool["vs"][0])
         if pool["ps"]:
             dev.SetPixelShader(pool["ps"][0])
     return dev, pool
+
+
+def _effect_pool(dev, pool, seed):
+    """Two of the samples' effects (created as the demos create them), a constant table of one of
+    their vertex shaders, an effect pool, and the handles of all of them (parameters, members,
+    elements, annotations, techniques, passes, functions, constants) with their names."""
+    import d3d9emu as L
+    ctx = {}
+    srcs = ctx.setdefault("hlsl", _hlsl_sources())
+    r = random.Random(seed)
+    pool["epool"] = [L.D3DXCreateEffectPool()]
+    pool["effect"], pool["ctab"] = [], []
+    hs = {k: [] for k in HANDLE_KINDS}
+    names = []
+    for k in r.sample(range(len(srcs)), min(2, len(srcs))):
+        src = srcs[k]
+        try:
+            e, _ = L.D3DXCreateEffect(dev, src, len(src), None, None, 0, pool["epool"][0] if r.random() < 0.3 else None)
+        except L.D3DError:
+            continue
+        pool["effect"].append(e)
+        todo = [e.GetParameter(None, i) for i in range(e.GetDesc().Parameters)]
+        while todo:
+            p = todo.pop()
+            if p is None or len(hs["param"]) > 200:
+                continue
+            hs["param"].append(p)
+            pd = e.GetParameterDesc(p)
+            names.append(pd.Name)
+            todo += [e.GetParameter(p, i) for i in range(pd.StructMembers)]
+            todo += [e.GetParameterElement(p, i) for i in range(pd.Elements)]
+            hs["annot"] += [e.GetAnnotation(p, i) for i in range(pd.Annotations)]
+        for i in range(e.GetDesc().Techniques):
+            t = e.GetTechnique(i)
+            hs["tech"].append(t)
+            td = e.GetTechniqueDesc(t)
+            names.append(td.Name)
+            hs["pass"] += [e.GetPass(t, j) for j in range(td.Passes)]
+        hs["func"] += [e.GetFunction(i) for i in range(e.GetDesc().Functions)]
+        for prof, entry in _hlsl_entries(ctx, k):
+            if prof.startswith("vs") and not pool["ctab"]:
+                try:
+                    pool["ctab"].append(L.D3DXCompileShader(src, len(src), None, None, entry, prof, 0)[2])
+                except L.D3DError:
+                    pass
+    for ct in pool["ctab"]:
+        for i in range(ct.GetDesc().Constants):
+            h = ct.GetConstant(None, i)
+            hs["const"].append(h)
+            names.append(ct.GetConstantDesc(h)[0].Name if isinstance(ct.GetConstantDesc(h), (list, tuple))
+                         else ct.GetConstantDesc(h).Name)
+    for k, v in hs.items():
+        pool["h_" + k] = [h for h in v if h is not None]
+    pool["h_names"] = names + ["nosuch", ""]
 
 
 # Python's own messages (a bug slipping through, not a rule stated to the user)
@@ -550,7 +731,7 @@ def child_main():
                 fn = getattr(obj, name)
                 params = surface.get((target[1], name), [])
             try:
-                values = [_materialise(a, pool, ctx) for a in args]
+                values = _fill_srclen([_materialise(a, pool, ctx) for a in args], params)
             except Exception as e:  # noqa: BLE001 - the fuzzer's own argument could not be made
                 out.write(json.dumps({"k": k, "r": "skip", "msg": repr(e)[:100]}) + "\n")
                 continue
@@ -588,7 +769,8 @@ def _adopt(r, pool):
     kinds = {d3d9emu.IDirect3DVertexBuffer9: "vb", d3d9emu.IDirect3DIndexBuffer9: "ib",
              d3d9emu.IDirect3DVertexDeclaration9: "decl", d3d9emu.IDirect3DSurface9: "surface",
              d3d9emu.ID3DXMesh: "mesh", d3d9emu.IDirect3DVertexShader9: "vs", d3d9emu.IDirect3DPixelShader9: "ps",
-             d3d9emu.IDirect3DStateBlock9: "sb", d3d9emu.ID3DXBuffer: "buffer"}
+             d3d9emu.IDirect3DStateBlock9: "sb", d3d9emu.ID3DXBuffer: "buffer", d3d9emu.ID3DXEffect: "effect",
+             d3d9emu.ID3DXConstantTable: "ctab"}
     for x in (r if isinstance(r, tuple) else (r,)):
         kind = kinds.get(type(x))
         if kind is not None and len(pool.setdefault(kind, [])) < 8:
@@ -596,6 +778,10 @@ def _adopt(r, pool):
 
 
 # ------------------------------------------------------------------ the parent
+STATS = None                   # --stats: {kind.method: {result: count}}
+STATS_LOCK = __import__("threading").Lock()
+
+
 def run_batch(desc, timeout, env=None):
     """Run one batch in a fresh child; -> (counts, findings). A finding: (kind, call index, message)."""
     p = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--child"], stdin=subprocess.PIPE,
@@ -642,6 +828,12 @@ def run_batch(desc, timeout, env=None):
                 continue
             last = max(last, r["k"])
             counts[r["r"]] += 1
+            if STATS is not None and 0 <= r["k"] < len(desc["calls"]):
+                c = desc["calls"][r["k"]]
+                key = (c[0][1] if c[0][0] == "obj" else "fn") + "." + c[1]
+                with STATS_LOCK:
+                    STATS.setdefault(key, {}).setdefault(r["r"], 0)
+                    STATS[key][r["r"]] += 1
             if r["r"] == "other":
                 findings.append(("other", r["k"], r["msg"]))
     sel.close()
@@ -717,6 +909,7 @@ def main(argv=None):
     ap.add_argument("--no-shrink", action="store_true")
     ap.add_argument("--max-findings", type=int, default=10, help="findings shrunk and written")
     ap.add_argument("--replay")
+    ap.add_argument("--stats", help="write the results of each method and function (JSON) to this file")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
@@ -729,6 +922,9 @@ def main(argv=None):
         counts, findings = run_batch(desc, args.timeout)
         print(json.dumps({"counts": counts, "findings": findings}))
         return 1 if findings else 0
+    global STATS
+    if args.stats:
+        STATS = {}
     t0 = time.time()
     total = {}
     all_findings = []
@@ -764,6 +960,9 @@ def main(argv=None):
         shrunk.append({"kind": f[0], "where": _signature(f)[1], "message": f[2][:900], "calls": len(small["calls"]),
                        "file": path})
     calls = sum(v for k, v in total.items() if k in ("ok", "d3derror", "typeerror", "other", "skip"))
+    if STATS is not None:
+        with open(args.stats, "w") as fh:
+            json.dump(dict(sorted(STATS.items())), fh, indent=0)
     print(json.dumps({"calls": calls, "batches": len(batches), "seconds": round(time.time() - t0, 1),
                       "counts": total, "findings": shrunk}))
     return 1 if all_findings else 0

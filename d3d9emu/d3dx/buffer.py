@@ -49,7 +49,14 @@ def D3DXCreateBuffer(NumBytes):
     """A zero-filled buffer of NumBytes bytes (out-parameter returned)."""
     if isinstance(NumBytes, bool) or not isinstance(NumBytes, int) or NumBytes < 0:
         raise D3DError(lib.D3DERR_INVALIDCALL, "D3DXCreateBuffer: NumBytes must be a non-negative int")
-    return ID3DXBuffer(bytes(NumBytes))
+    # as a resource (docs/reliability.md, Limits): E_OUTOFMEMORY beyond the limit or the machine
+    if NumBytes > lib.D3D9EMU_MAX_RESOURCE_BYTES:
+        raise D3DError(lib.E_OUTOFMEMORY, "D3DXCreateBuffer: %d bytes; a buffer is at most %d bytes "
+                       "(D3D9EMU_MAX_RESOURCE_BYTES)" % (NumBytes, lib.D3D9EMU_MAX_RESOURCE_BYTES))
+    try:
+        return ID3DXBuffer(bytes(NumBytes))
+    except MemoryError:
+        raise D3DError(lib.E_OUTOFMEMORY, "D3DXCreateBuffer: %d bytes: out of memory" % NumBytes) from None
 
 
 def text_buffer(text):

@@ -41,6 +41,7 @@ import numpy as np
 
 from .._ffi import ffi
 from .._ffi import lib as L
+from .._args import c_int, number_array, to_bool, to_float, to_int, to_int32, to_uint
 from ..hresult import D3DError
 from ..hlsl import api as hlsl_api
 from ..hlsl import ast as A
@@ -435,6 +436,9 @@ class ID3DXEffect(Unknown):
             return out
         if isinstance(skip, bytes):
             skip = skip.decode()
+        if not isinstance(skip, str):
+            raise TypeError("pSkipConstants must be a str (names separated by ';') or None, not %s"
+                            % type(skip).__name__)
         names = [n for n in re.split(r"[^A-Za-z0-9_]+", skip) if n]
         for n in names:
             p = next((q for q in self.params if q.name == n), None)
@@ -610,7 +614,8 @@ class ID3DXEffect(Unknown):
 
     def _tech(self, h):
         if isinstance(h, EffectTechnique):
-            return h
+            # another effect's technique is not this effect's (D3DX would follow the pointer)
+            return h if any(t is h for t in self.techniques) else None
         if isinstance(h, (str, bytes)) and self._strings_ok():
             name = h.decode() if isinstance(h, bytes) else h
             t = next((t for t in self.techniques if t.name == name), None)
@@ -651,6 +656,7 @@ class ID3DXEffect(Unknown):
     # ---- finding handles ---------------------------------------------------------------------
     def GetParameter(self, hParameter, Index):
         """A top-level parameter (hParameter None) or a member of a struct parameter."""
+        Index = to_int(Index, "Index")
         if hParameter is None or hParameter == 0:
             return self.params[Index] if 0 <= Index < len(self.params) else None
         p = self._param_or_none(hParameter)
@@ -689,12 +695,14 @@ class ID3DXEffect(Unknown):
         return next((p for p in pool if p.semantic and p.semantic.upper() == pSemantic.upper()), None)
 
     def GetParameterElement(self, hParameter, Index):
+        Index = to_int(Index, "Index")
         p = self._param_or_none(hParameter)
         if p is None or not 0 <= Index < p.elements:
             return None
         return p.items[Index]
 
     def GetTechnique(self, Index):
+        Index = to_int(Index, "Index")
         return self.techniques[Index] if 0 <= Index < len(self.techniques) else None
 
     def GetTechniqueByName(self, pName):
@@ -703,6 +711,7 @@ class ID3DXEffect(Unknown):
         return next((t for t in self.techniques if t.name == pName), None)
 
     def GetPass(self, hTechnique, Index):
+        Index = to_int(Index, "Index")
         t = self._tech(hTechnique)
         if t is None or not 0 <= Index < len(t.passes):
             return None
@@ -717,6 +726,7 @@ class ID3DXEffect(Unknown):
         return next((p for p in t.passes if p.name == pName), None)
 
     def GetFunction(self, Index):
+        Index = to_int(Index, "Index")
         return self.functions[Index] if 0 <= Index < len(self.functions) else None
 
     def GetFunctionByName(self, pName):
@@ -734,6 +744,7 @@ class ID3DXEffect(Unknown):
         return t.annotations if t is not None else None
 
     def GetAnnotation(self, hObject, Index):
+        Index = to_int(Index, "Index")
         anns = self._annotations_of(hObject)
         if anns is None or not 0 <= Index < len(anns):
             return None
@@ -749,6 +760,7 @@ class ID3DXEffect(Unknown):
 
     # ---- values --------------------------------------------------------------------------------
     def SetValue(self, hParameter, pData, Bytes):
+        Bytes = to_uint(Bytes, "Bytes")
         if type(hParameter) is P.EffectParam and id(hParameter) in self._own_handles:
             n = hParameter.fast_n
             if n and n <= Bytes:
@@ -773,48 +785,54 @@ class ID3DXEffect(Unknown):
             Bytes, pData = (pData, None) if isinstance(pData, int) else (p.bytes, pData)
         out = P.get_value(p, Bytes)
         if pData is not None and isinstance(out, bytes):
-            memoryview(pData).cast("B")[:len(out)] = out
+            try:
+                dst = memoryview(pData).cast("B")
+                if dst.readonly or len(dst) < len(out):
+                    raise TypeError
+                dst[:len(out)] = out
+            except TypeError:
+                raise TypeError("GetValue: pData must be a writable buffer of at least %d bytes (a bytearray, "
+                                "numpy array or ctypes structure) or omitted, not %s" % (len(out),
+                                                                                        type(pData).__name__)) from None
         return out
 
     def SetBool(self, hParameter, b):
-        P.set_scalar(self._param(hParameter), 1 if b else 0, P.BOOL, "SetBool")
+        P.set_scalar(self._param(hParameter), 1 if to_bool(b, "b") else 0, P.BOOL, "SetBool")
         return L.D3D_OK
 
     def GetBool(self, hParameter):
         return bool(P.get_scalar(self._param(hParameter), "GetBool"))
 
     def SetBoolArray(self, hParameter, pb, Count):
-        P.set_array(self._param(hParameter), [int(x) for x in np.asarray(pb).ravel()], Count, P.BOOL,
-                    "SetBoolArray")
+        P.set_array(self._param(hParameter), number_array(pb, "pb", True), Count, P.BOOL, "SetBoolArray")
         return L.D3D_OK
 
     def GetBoolArray(self, hParameter, pb, Count=None):
         return self._get_array(hParameter, pb, Count, P.BOOL, "GetBoolArray", np.int32)
 
     def SetInt(self, hParameter, n):
-        P.set_scalar(self._param(hParameter), int(n), P.INT, "SetInt")
+        P.set_scalar(self._param(hParameter), to_int32(c_int(n, "n"), "n"), P.INT, "SetInt")
         return L.D3D_OK
 
     def GetInt(self, hParameter):
         return int(P.get_scalar(self._param(hParameter), "GetInt"))
 
     def SetIntArray(self, hParameter, pn, Count):
-        P.set_array(self._param(hParameter), [int(x) for x in np.asarray(pn).ravel()], Count, P.INT, "SetIntArray")
+        P.set_array(self._param(hParameter), number_array(pn, "pn", True), Count, P.INT, "SetIntArray")
         return L.D3D_OK
 
     def GetIntArray(self, hParameter, pn, Count=None):
         return self._get_array(hParameter, pn, Count, P.INT, "GetIntArray", np.int32)
 
     def SetFloat(self, hParameter, f):
-        P.set_scalar(self._param(hParameter), float(f), P.FLOAT, "SetFloat")
+        P.set_scalar(self._param(hParameter), to_float(f, "f"), P.FLOAT, "SetFloat")
         return L.D3D_OK
 
     def GetFloat(self, hParameter):
         return float(np.float32(P.get_scalar(self._param(hParameter), "GetFloat")))
 
     def SetFloatArray(self, hParameter, pf, Count):
-        P.set_array(self._param(hParameter), [float(x) for x in np.asarray(pf, np.float64).ravel()], Count,
-                    P.FLOAT, "SetFloatArray")
+        P.set_array(self._param(hParameter), number_array(pf, "pf"), Count, P.FLOAT, "SetFloatArray")
         return L.D3D_OK
 
     def GetFloatArray(self, hParameter, pf, Count=None):
@@ -826,7 +844,13 @@ class ID3DXEffect(Unknown):
             out, count = None, out
         vals = np.asarray(P.get_array(self._param(h), count, outtype, what), dtype)
         if out is not None:
-            np.asarray(out).ravel()[:len(vals)] = vals
+            if isinstance(out, list):
+                out[:len(vals)] = vals.tolist()
+            elif isinstance(out, np.ndarray) and out.flags.writeable and out.flags.c_contiguous and out.size >= len(vals):
+                out.reshape(-1)[:len(vals)] = vals
+            else:
+                raise TypeError("%s: the output must be a list or a writable contiguous numpy array of at least %d "
+                                "items, or omitted, not %s" % (what, len(vals), type(out).__name__))
         return vals
 
     def SetVector(self, hParameter, pVector):
@@ -987,7 +1011,7 @@ class ID3DXEffect(Unknown):
             t = self._tech(hTechnique)
             if t is None:
                 raise invalid("FindNextValidTechnique: unknown technique %r" % (hTechnique,))
-            start = self.techniques.index(t) + 1
+            start = next(i for i, x in enumerate(self.techniques) if x is t) + 1
         for t in self.techniques[start:]:
             if self._valid(t):
                 return t
@@ -1172,7 +1196,7 @@ class ID3DXEffect(Unknown):
         t = self._technique
         if t is None:
             raise invalid("Begin: the effect has no technique")
-        flags = int(Flags or 0)
+        flags = to_uint(Flags or 0, "Flags")
         self._begin_flags = flags
         self._saved = None
         if not flags & L.D3DXFX_DONOTSAVESTATE:
@@ -1224,7 +1248,8 @@ class ID3DXEffect(Unknown):
         if self._active is not None:
             raise invalid("BeginPass(%r) while pass '%s' is active (EndPass first)" % (Pass, self._active.name))
         t = self._technique
-        if not isinstance(Pass, int) or not 0 <= Pass < len(t.passes):
+        Pass = to_int(Pass, "Pass")
+        if not 0 <= Pass < len(t.passes):
             raise invalid("BeginPass: technique '%s' has %d passes, not %r" % (t.name, len(t.passes), Pass))
         ep = t.passes[Pass]
         self._apply_pass(ep)
@@ -1693,6 +1718,8 @@ def _flags(Flags):
 def _create(device, data, filename, pDefines, pInclude, skip, flags, pool):
     if device is None:
         raise invalid("D3DXCreateEffect: pDevice is None")
+    if not hasattr(device, "CreateVertexShader"):
+        raise TypeError("pDevice must be an IDirect3DDevice9, not %s" % type(device).__name__)
     if pool is not None and not isinstance(pool, ID3DXEffectPool):
         raise invalid("pPool is not an ID3DXEffectPool")
     front = hlsl_api.parse_source(data, filename, pDefines, pInclude, flags)

@@ -22,6 +22,7 @@ import numpy as np
 
 from .._ffi import ffi
 from .._ffi import lib as L
+from .._args import float_vector, to_uint
 from ..hresult import D3DError
 from ..hlsl import types as T
 from .math import D3DXMATRIX
@@ -262,6 +263,8 @@ def _tokens(name):
 def find(items, name):
     """Resolve 'a', 'a[1]', 's.m', 'c@annot', 'g@h[0].j' among `items` (D3DX's rules: '[i]' only
     on arrays, an empty or dangling part finds nothing)."""
+    if name is not None and not isinstance(name, str):
+        raise TypeError("pName must be a str, not %s" % type(name).__name__)
     toks = _tokens(name) if name else None
     if not toks or not toks[0][0].isalpha() and toks[0][0] != "_":
         return None
@@ -311,15 +314,10 @@ def _set_raw(p, i, value, intype):
     p.store.raw[p.offset + i] = _bits(_to(k, value, intype), k)
 
 
-def _floats_of(v, n):
-    """n floats from a vector/matrix argument (a D3DX structure, a numpy array, a sequence)."""
-    if hasattr(v, "_fields_") or hasattr(v, "_type_"):
-        arr = np.frombuffer(memoryview(v).cast("B"), np.float32)
-    else:
-        arr = np.asarray(v, np.float32).ravel()
-    if arr.size < n:
-        raise TypeError("expected at least %d floats, got %d" % (n, arr.size))
-    return arr[:n]
+def _floats_of(v, n, name="pVector"):
+    """n floats from a vector/matrix argument (a D3DX structure, a numpy array, a sequence);
+    anything else is a TypeError naming the parameter."""
+    return np.asarray(float_vector(v, n, name), np.float32)
 
 
 def _color_pack(vals):
@@ -368,7 +366,7 @@ def set_scalar(p, value, intype, what):
 def set_array(p, values, count, intype, what):
     if not p.is_numeric:
         raise invalid("%s: '%s' is not numeric (%s)" % (what, p.full_name, shape_name(p)))
-    vals = list(values)[:int(count)]
+    vals = list(values)[:to_uint(count, "Count")]
     for i, v in enumerate(vals[:p.dwords]):
         _set_raw(p, i, v, intype)
     p.store.touch()
@@ -387,13 +385,13 @@ def set_vector(p, v):
 
 
 def set_vector_array(p, vecs, count):
-    count = int(count)
+    count = to_uint(count, "Count")
     if not (p.elements and p.cls == VECTOR and count <= p.elements):
         raise invalid("SetVectorArray: '%s' is not an array of at least %d vectors (%s)"
                       % (p.full_name, count, shape_name(p)))
-    vecs = list(vecs)
+    flat = float_vector(vecs, 4 * count, "pVector")     # C reads Count vectors from the pointer
     for k in range(count):
-        vals = _floats_of(vecs[k], 4)
+        vals = flat[4 * k:4 * k + 4]
         e = p.items[k]
         for i in range(min(e.cols, 4)):
             _set_raw(e, i, vals[i], FLOAT)
@@ -401,7 +399,7 @@ def set_vector_array(p, vecs, count):
 
 
 def _put_matrix(p, m, transpose):
-    vals = _floats_of(m, 16).reshape(4, 4)
+    vals = _floats_of(m, 16, "pMatrix").reshape(4, 4)
     if transpose:
         vals = vals.T
     for r in range(p.rows):
@@ -420,18 +418,18 @@ def set_matrix(p, m, transpose=False, what="SetMatrix"):
 
 
 def set_matrix_array(p, mats, count, transpose=False, what="SetMatrixArray"):
-    count = int(count)
+    count = to_uint(count, "Count")
     if p.cls != MROWS or count > p.elements:
         raise invalid("%s: '%s' is not an array of at least %d matrices (%s)" % (what, p.full_name, count,
                                                                                   shape_name(p)))
-    mats = list(mats)
+    flat = float_vector(mats, 16 * count, "ppMatrix" if "Pointer" in what else "pMatrix")
     for k in range(count):
-        _put_matrix(p.items[k], mats[k], transpose)
+        _put_matrix(p.items[k], flat[16 * k:16 * k + 16], transpose)
     p.store.touch()
 
 
 def set_value(p, data, nbytes):
-    nbytes = int(nbytes)
+    nbytes = to_uint(nbytes, "Bytes")
     if p.cls == OBJECT:
         return set_object_value(p, data, nbytes)
     if nbytes < p.bytes:
@@ -442,7 +440,11 @@ def set_value(p, data, nbytes):
                                                                                p.bytes))
         ctypes.memmove(p.addr, ctypes.addressof(data), p.bytes)
     else:
-        raw = data if isinstance(data, (bytes, bytearray)) else memoryview(data).cast("B")
+        try:
+            raw = data if isinstance(data, (bytes, bytearray)) else memoryview(data).cast("B")
+        except TypeError:
+            raise TypeError("SetValue: pData must be a buffer (bytes, a numpy array, a ctypes structure), not %s"
+                            % type(data).__name__) from None
         if len(raw) < p.bytes:
             raise invalid("SetValue: the data has %d bytes, '%s' needs %d" % (len(raw), p.full_name, p.bytes))
         p.view()[:] = np.frombuffer(bytes(raw[:p.bytes]), np.uint32)
@@ -493,7 +495,7 @@ def get_scalar(p, what):
 def get_array(p, count, outtype, what):
     if not p.is_numeric:
         raise invalid("%s: '%s' is not numeric (%s)" % (what, p.full_name, shape_name(p)))
-    n = min(int(count), p.dwords)
+    n = min(to_uint(count, "Count"), p.dwords)
     out = []
     for i in range(n):
         k = int(p.store.kinds[p.offset + i])
@@ -511,7 +513,7 @@ def get_vector(p, color=True):
 
 
 def get_vector_array(p, count):
-    count = int(count)
+    count = to_uint(count, "Count")
     if count == 0:
         return []
     if not (p.elements and p.cls == VECTOR and count <= p.elements):
@@ -534,7 +536,7 @@ def get_matrix(p, transpose=False, what="GetMatrix"):
 
 
 def get_matrix_array(p, count, transpose=False, what="GetMatrixArray"):
-    count = int(count)
+    count = to_uint(count, "Count")
     if count == 0:
         return []
     if p.cls != MROWS or count > p.elements:
@@ -544,7 +546,7 @@ def get_matrix_array(p, count, transpose=False, what="GetMatrixArray"):
 
 
 def get_value(p, nbytes):
-    nbytes = int(nbytes)
+    nbytes = to_uint(nbytes, "Bytes")
     if nbytes < p.bytes:
         raise invalid("GetValue: %d bytes for '%s', which has %d" % (nbytes, p.full_name, p.bytes))
     if p.cls == OBJECT:

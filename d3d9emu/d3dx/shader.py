@@ -33,6 +33,8 @@ def D3DXAssembleShader(pSrcData, SrcDataLen, pDefines, pInclude, Flags, _filenam
     if isinstance(SrcDataLen, bool) or not isinstance(SrcDataLen, int) or SrcDataLen < 0:
         raise D3DError(lib.D3DERR_INVALIDCALL, "D3DXAssembleShader: SrcDataLen must be a non-negative int")
     data = data[:SrcDataLen]
+    from .._args import to_dword
+    Flags = to_dword(Flags if Flags is not None else 0, "Flags")
     try:
         tokens, warnings = asm.assemble(data, Flags, _filename, pDefines, pInclude)
     except asm.AssemblyError as e:
@@ -63,6 +65,8 @@ def D3DXDisassembleShader(pShader, EnableColorCode, pComments):
     output) is not supported and must be False."""
     if EnableColorCode:
         raise D3DError(lib.D3DERR_INVALIDCALL, "D3DXDisassembleShader: HTML colour-coded output is not supported")
+    if pComments is not None and not isinstance(pComments, str):
+        raise TypeError("pComments must be a str or None, not %s" % type(pComments).__name__)
     text = disasm.disassemble(decode(pShader), pComments)
     return text_buffer(text)
 

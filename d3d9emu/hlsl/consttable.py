@@ -13,6 +13,8 @@ values set into an int constant are truncated toward zero; bools become 0 or 1.
 """
 import numpy as np
 
+from .._args import c_int, float_vector, number_array, to_bool, to_float, to_int, to_int32, to_uint
+
 from .._ffi import lib
 from ..hresult import D3DError
 from . import ctab as CT
@@ -327,20 +329,6 @@ def _set_struct(w, h, inp, size, incol, inclass, index, pointer):
     return last
 
 
-def _flat_floats(v, n=None):
-    """The floats of a vector/matrix argument: a ctypes structure (D3DXVECTOR4, D3DXMATRIX),
-    a numpy array or a sequence."""
-    if hasattr(v, "_fields_") or hasattr(v, "_type_"):
-        arr = np.frombuffer(memoryview(v).cast("B"), np.float32)
-    else:
-        arr = np.asarray(v, np.float32).ravel()
-    if n is not None:
-        if arr.size < n:
-            raise TypeError("expected at least %d floats, got %d" % (n, arr.size))
-        arr = arr[:n]
-    return [float(x) for x in arr]
-
-
 class ID3DXConstantTable:
     """The constants of a compiled shader and the setters that write them to a device."""
 
@@ -355,7 +343,12 @@ class ID3DXConstantTable:
 
     @classmethod
     def from_ctab(cls, payload, version):
-        creator, _, target, _, constants = CT.read(payload)
+        if not isinstance(payload, (bytes, bytearray)):
+            raise TypeError("from_ctab: payload must be the CTAB comment's bytes, not %s" % type(payload).__name__)
+        try:
+            creator, _, target, _, constants = CT.read(payload)
+        except ValueError as e:
+            raise D3DError(lib.D3DXERR_INVALIDDATA, "from_ctab: bad constant table: %s" % e) from None
         return cls(constants, version, target, creator, payload[4:])
 
     # ---- ID3DXBuffer ------------------------------------------------------------------------
@@ -380,6 +373,7 @@ class ID3DXConstantTable:
 
     def GetConstant(self, hConstant, Index):
         """A top-level constant (hConstant None) or a member of a struct constant."""
+        Index = to_int(Index, "Index")
         if hConstant is None or hConstant == 0:
             return self._top[Index] if 0 <= Index < len(self._top) else None
         h = self._resolve(hConstant)
@@ -389,6 +383,7 @@ class ID3DXConstantTable:
         return kids[Index] if Index < len(kids) else None
 
     def GetConstantElement(self, hConstant, Index):
+        Index = to_int(Index, "Index")
         h = self._resolve(hConstant)
         if h is None or not 0 <= Index < h.elements:
             return None
@@ -399,6 +394,8 @@ class ID3DXConstantTable:
             pName = pName.decode()
         if pName is None:
             return None
+        if not isinstance(pName, str):
+            raise TypeError("pName must be a str, not %s" % type(pName).__name__)
         base = self._resolve(hConstant) if hConstant is not None and hConstant != 0 else None
         return _find(self._top if base is None else base.children() if base.cls == STRUCT and base.elements == 1
                      else [], pName)
@@ -419,6 +416,8 @@ class ID3DXConstantTable:
     def _need(self, hConstant, device):
         if device is None:
             raise D3DError(lib.D3DERR_INVALIDCALL, "ID3DXConstantTable: pDevice is None")
+        if not hasattr(device, "SetVertexShaderConstantF" if self._is_vs else "SetPixelShaderConstantF"):
+            raise TypeError("pDevice must be an IDirect3DDevice9, not %s" % type(device).__name__)
         h = self._resolve(hConstant)
         if h is None:
             raise D3DError(lib.D3DERR_INVALIDCALL, "ID3DXConstantTable: unknown constant %r" % (hConstant,))
@@ -435,6 +434,8 @@ class ID3DXConstantTable:
     def SetDefaults(self, pDevice):
         if pDevice is None:
             raise D3DError(lib.D3DERR_INVALIDCALL, "SetDefaults: pDevice is None")
+        if not hasattr(pDevice, "SetVertexShaderConstantF" if self._is_vs else "SetPixelShaderConstantF"):
+            raise TypeError("pDevice must be an IDirect3DDevice9, not %s" % type(pDevice).__name__)
         for h in self._top:
             if h.default is None or h.count == 0:
                 continue
@@ -454,8 +455,12 @@ class ID3DXConstantTable:
 
     def SetValue(self, pDevice, hConstant, pData, Bytes):
         h = self._need(hConstant, pDevice)
-        raw = pData if isinstance(pData, (bytes, bytearray)) else bytes(memoryview(pData).cast("B"))
-        raw = bytes(raw[:int(Bytes)])
+        try:
+            raw = pData if isinstance(pData, (bytes, bytearray)) else bytes(memoryview(pData).cast("B"))
+        except TypeError:
+            raise TypeError("SetValue: pData must be a buffer (bytes, a numpy array, a ctypes structure), not %s"
+                            % type(pData).__name__) from None
+        raw = bytes(raw[:to_uint(Bytes, "Bytes")])
         n = len(raw) // 4
         values = [int(x) for x in np.frombuffer(raw[:4 * n], np.uint32)]
         return self._run(pDevice, h, values, None, n, h.td.cols, SCALAR)
@@ -468,45 +473,44 @@ class ID3DXConstantTable:
 
     def _scalar_array(self, pDevice, hConstant, values, count, intype):
         h = self._need(hConstant, pDevice)
-        return self._run(pDevice, h, list(values)[:int(count)], intype, int(count), h.td.cols, SCALAR)
+        count = to_uint(count, "Count")
+        return self._run(pDevice, h, list(values)[:count], intype, count, h.td.cols, SCALAR)
 
     def SetFloat(self, pDevice, hConstant, f):
-        return self._scalar(pDevice, hConstant, float(f), T_FLOAT)
+        return self._scalar(pDevice, hConstant, to_float(f, "f"), T_FLOAT)
 
     def SetFloatArray(self, pDevice, hConstant, pf, Count):
-        return self._scalar_array(pDevice, hConstant, [float(x) for x in _flat_floats(pf)], Count, T_FLOAT)
+        return self._scalar_array(pDevice, hConstant, number_array(pf, "pf"), Count, T_FLOAT)
 
     def SetInt(self, pDevice, hConstant, n):
-        return self._scalar(pDevice, hConstant, int(n), T_INT)
+        return self._scalar(pDevice, hConstant, to_int32(c_int(n, "n"), "n"), T_INT)
 
     def SetIntArray(self, pDevice, hConstant, pn, Count):
-        return self._scalar_array(pDevice, hConstant, [int(x) for x in np.asarray(pn).ravel()], Count, T_INT)
+        return self._scalar_array(pDevice, hConstant, number_array(pn, "pn", True), Count, T_INT)
 
     def SetBool(self, pDevice, hConstant, b):
-        return self._scalar(pDevice, hConstant, int(b), T_BOOL)
+        return self._scalar(pDevice, hConstant, int(to_bool(b, "b")), T_BOOL)
 
     def SetBoolArray(self, pDevice, hConstant, pb, Count):
-        return self._scalar_array(pDevice, hConstant, [int(x) for x in np.asarray(pb).ravel()], Count, T_BOOL)
+        return self._scalar_array(pDevice, hConstant, number_array(pb, "pb", True), Count, T_BOOL)
 
     def SetVector(self, pDevice, hConstant, pVector):
         h = self._need(hConstant, pDevice)
         if h.cls in (MROWS, MCOLS):
             return lib.D3D_OK          # D3DX: SetVector leaves matrices alone
-        return self._run(pDevice, h, _flat_floats(pVector, 4), T_FLOAT, 4, 4, VECTOR)
+        return self._run(pDevice, h, float_vector(pVector, 4, "pVector"), T_FLOAT, 4, 4, VECTOR)
 
     def SetVectorArray(self, pDevice, hConstant, pVector, Count):
         h = self._need(hConstant, pDevice)
-        vals = []
-        for v in list(pVector)[:int(Count)]:
-            vals.extend(_flat_floats(v, 4))
-        return self._run(pDevice, h, vals, T_FLOAT, 4 * int(Count), 4, VECTOR)
+        count = to_uint(Count, "Count")
+        vals = float_vector(pVector, 4 * count, "pVector")     # C reads Count vectors from the pointer
+        return self._run(pDevice, h, vals, T_FLOAT, 4 * count, 4, VECTOR)
 
     def _matrices(self, pDevice, hConstant, mats, count, transpose, pointer=False):
         h = self._need(hConstant, pDevice)
-        vals = []
-        for m in list(mats)[:int(count)]:
-            vals.extend(_flat_floats(m, 16))
-        return self._run(pDevice, h, vals, T_FLOAT, 16 * int(count), 4, MROWS if transpose else MCOLS, pointer)
+        count = to_uint(count, "Count")
+        vals = float_vector(mats, 16 * count, "ppMatrix" if pointer else "pMatrix")
+        return self._run(pDevice, h, vals, T_FLOAT, 16 * count, 4, MROWS if transpose else MCOLS, pointer)
 
     def SetMatrix(self, pDevice, hConstant, pMatrix):
         return self._matrices(pDevice, hConstant, [pMatrix], 1, False)

@@ -17,8 +17,9 @@ def _fuzz_module():
 
 def test_short_seeded_fuzz_run(tmp_path, capsys):
     fuzz = _fuzz_module()
+    stats = tmp_path / "stats.json"
     rc = fuzz.main(["--calls", "3000", "--batch", "750", "--seed", "20261101", "--jobs", "2", "--timeout", "120",
-                    "--out", str(tmp_path)])
+                    "--out", str(tmp_path), "--stats", str(stats)])
     out = capsys.readouterr().out
     assert rc == 0, out
     import json
@@ -26,6 +27,15 @@ def test_short_seeded_fuzz_run(tmp_path, capsys):
     counts = summary["counts"]
     assert counts["other"] == counts["crash"] == counts["hang"] == counts["frame"] == 0, summary
     assert counts["ok"] > 500 and counts["d3derror"] > 100 and counts["typeerror"] > 50, counts
+    # the shader, HLSL and effect entry points are reached, and the effect API past its first checks
+    per = json.loads(stats.read_text())
+
+    def total(prefix, result=None):
+        return sum(n for k, v in per.items() if k.startswith(prefix) for r, n in v.items() if result in (None, r))
+    for name in ("fn.D3DXCreateEffect", "fn.D3DXCompileShader", "fn.D3DXAssembleShader", "device.CreateVertexShader",
+                 "device.CreatePixelShader", "effect.BeginPass", "effect.SetMatrix", "ctab.SetMatrix"):
+        assert total(name) > 0, name
+    assert total("effect.", "ok") > 100 and total("ctab.", "ok") > 30, per
 
 
 def test_classification_of_type_errors():
