@@ -53,6 +53,9 @@ class Hammer:
         dev.SetFVF(lib.D3DFVF_XYZRHW | lib.D3DFVF_DIFFUSE)
         dev.SetRenderState(lib.D3DRS_ZENABLE, lib.D3DZB_FALSE)
         dev.SetRenderState(lib.D3DRS_CULLMODE, lib.D3DCULL_NONE)
+        # the frame starts cleared: a read-back before any thread's first Clear would otherwise
+        # see the new back buffer's zeros, which are neither legal colour
+        dev.Clear(0, None, lib.D3DCLEAR_TARGET, BACKGROUND, 1.0, 0)
         # the meshes: a large list (shared by rows), a queue-sized one, a handful of triangles
         self.meshes = []
         for k, n in enumerate((6000, 1500, 40, 1)):
