@@ -5,6 +5,7 @@ from setuptools import find_packages, setup
 setup(
     packages=find_packages(include=["d3d9emu", "d3d9emu.*"]) + ["d3d9emu.samples"],
     package_dir={"d3d9emu.samples": "samples"},
-    package_data={"d3d9emu.samples": ["fx/*.fx"]},
+    # py.typed and the stub: the type information of `from d3d9emu import *` (tools/gen_stubs.py)
+    package_data={"d3d9emu": ["py.typed", "*.pyi"], "d3d9emu.samples": ["fx/*.fx"]},
     cffi_modules=["d3d9emu/_build.py:ffibuilder"],
 )
