@@ -169,6 +169,14 @@ static inline void assemble_triangle(const struct d3d9emu_draw *draw, uint32_t k
 #define SETUP_COST 16
 #define PHONG_PIXEL_COST 64
 
+/* A pixel's estimated cost in Gouraud pixels: per-pixel lighting, or a pixel shader (a
+ * Gouraud pixel is about one VM word of the body). */
+static inline uint64_t pixel_cost(const struct draw_state *d)
+{
+    if (d->ps_on) return 2 + (d->ps.vm->nwords - d->ps.vm->body) / 8;
+    return d->phong ? PHONG_PIXEL_COST : 1;
+}
+
 /* Whether a solid triangle can cover a pixel: the cheap tests of triangle_body and setup
  * (invalid or wholly outside one plane; inside the guard band: culled, degenerate, or its box
  * missing the raster rectangle). Triangles that need clipping are kept for triangle_body.
@@ -185,8 +193,7 @@ static int triangle_survives(const struct draw_state *d, const struct scratch *v
         /* to be clipped: it may land anywhere */
         *r0 = d->ry0;
         *r1 = d->ry1 - 1;
-        *cost = 4 * SETUP_COST + (uint64_t)(d->rx1 - d->rx0) * (uint64_t)(d->ry1 - d->ry0) / 8 *
-                                 (d->phong ? PHONG_PIXEL_COST : 1);
+        *cost = 4 * SETUP_COST + (uint64_t)(d->rx1 - d->rx0) * (uint64_t)(d->ry1 - d->ry0) / 8 * pixel_cost(d);
         return 2;
     }
     if (!(a->on_screen && b->on_screen && c->on_screen)) return 0;
@@ -206,7 +213,7 @@ static int triangle_survives(const struct draw_state *d, const struct scratch *v
     *r1 = (int)(y1 < d->ry1 - 1 ? y1 : d->ry1 - 1);
     /* pixels: half the doubled area in subpixel units (ignoring the parts off the raster) */
     uint64_t px = (uint64_t)(area < 0 ? -area : area) / (2 * SUBPIX * SUBPIX);
-    *cost = SETUP_COST + (d->phong ? PHONG_PIXEL_COST * px : px);
+    *cost = SETUP_COST + pixel_cost(d) * px;
     return 1;
 }
 
@@ -258,6 +265,7 @@ void draw_triangle_list(struct raster *r, const struct scratch *vs, const struct
         const struct survivor *t = &list[m];
         if (owns_rows(r, t->r0, t->r1)) triangle_body(r, vs, t->v[0], t->v[1], t->v[2]);
     }
+    raster_end(r);
 }
 
 void draw_primitives(struct raster *r, const struct scratch *vs, const struct d3d9emu_draw *draw, uint32_t first)
@@ -303,4 +311,5 @@ void draw_primitives(struct raster *r, const struct scratch *vs, const struct d3
     default:
         break;
     }
+    raster_end(r);
 }

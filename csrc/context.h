@@ -23,4 +23,7 @@ struct context {
     struct scheduler sched;
 };
 
+/* context.c: the threads' VM register files, before the first draw with a shader */
+int reserve_vm_registers(struct context *ctx);
+
 #endif

@@ -19,7 +19,7 @@
 #define D3D9EMU_MAX_VERTEX_INDEX 16777215
 #define D3D9EMU_MAX_STREAM_STRIDE 508
 #define D3D9EMU_MAX_POINT_SIZE 256
-#define D3D9EMU_MAX_VARYINGS 32
+#define D3D9EMU_MAX_VARYINGS 40    /* ps_3_0 reads v0..v9, ps_2_0 v0, v1, t0..t7: 40 components */
 #define D3D9EMU_MAX_TEXCOORDS 8
 #define D3D9EMU_RENDER_STATE_SLOTS 256 /* d3d9emu_state.rs[]: D3DRENDERSTATETYPE values are below */
 
@@ -48,6 +48,99 @@ struct d3d9emu_target {
     uint32_t depth_height;
 };
 
+/* Shaders on the C device (docs/shader-vm.md, "The integrated pipeline"). Python lowers each
+ * shader once (d3d9emu/vm/lower.py) and describes it to C in a struct d3d9emu_shader; per draw it
+ * points the state at the bound ones, their constant files and the draw's linkage (struct
+ * d3d9emu_link, d3d9emu/vm/stage.py), which derive.c copies into the draw's snapshot. */
+struct d3d9emu_vm;
+
+/* A lowered shader: its VM program and what a draw copies from the constants for it. */
+struct d3d9emu_shader {
+    const struct d3d9emu_vm *vm;
+    uint32_t relative;         /* the program indexes the float constants at run time */
+    int32_t max_int;           /* highest i# / b# register it reads or defines; -1: none */
+    int32_t max_bool;
+    uint32_t ndef_f;           /* def c#: register def_f_reg[k], bits def_f[4k .. 4k + 3] */
+    const uint32_t *def_f_reg;
+    const uint32_t *def_f;
+    uint32_t ndef_i;           /* defi i#: def_i_reg[k], values def_i[4k ..] */
+    const uint32_t *def_i_reg;
+    const int32_t *def_i;
+    uint32_t ndef_b;           /* defb b#: def_b_reg[k], value def_b[k] */
+    const uint32_t *def_b_reg;
+    const uint32_t *def_b;
+    uint32_t npro;             /* the registers the prologue leaves for the body */
+    const uint32_t *pro_reg;
+};
+
+/* One shader stage of the device state: the bound shader (NULL: fixed function) and the
+ * device's constant files (float registers nf: the current vertex-processing mode's). */
+struct d3d9emu_stage {
+    const struct d3d9emu_shader *shader;
+    const float *f;
+    uint32_t nf;
+    const int32_t *i;
+    uint32_t ni;
+    const int32_t *b;
+    uint32_t nb;
+};
+
+/* struct d3d9emu_vsrc.kind: where a per-vertex value comes from */
+#define D3D9EMU_SRC_CONST 0        /* value */
+#define D3D9EMU_SRC_VS 1           /* vertex shader VM register index (sat: clamped to [0, 1]) */
+#define D3D9EMU_SRC_FF 2           /* fixed-function colour component index: diffuse rgba 0-3, specular 4-7 */
+#define D3D9EMU_SRC_FETCH 3        /* fetched element array index / 4, component index % 4 */
+#define D3D9EMU_SRC_POINT_SIZE 4   /* D3DRS_POINTSIZE */
+/* struct d3d9emu_psrc.kind: where a pixel shader input comes from */
+#define D3D9EMU_PIN_CONST 0        /* value */
+#define D3D9EMU_PIN_VARYING 1      /* varying index (sat: clamped to [0, 1], ps_1_x / ps_2_x colours) */
+#define D3D9EMU_PIN_POS_X 2        /* vPos */
+#define D3D9EMU_PIN_POS_Y 3
+#define D3D9EMU_PIN_FACE 4         /* vFace: +1 clockwise on screen, -1 counter-clockwise */
+
+/* A per-vertex value: a source, plus (add >= 0) the vertex shader register add with the same
+ * clamp (the fixed-function pixel stage's diffuse + specular). */
+struct d3d9emu_vsrc {
+    uint8_t kind;
+    uint8_t sat;
+    uint16_t pad;
+    int32_t index;
+    int32_t add;
+    float value;
+};
+
+struct d3d9emu_psrc {
+    uint8_t kind;
+    uint8_t sat;
+    uint16_t pad;
+    uint32_t reg;              /* the pixel shader's VM register */
+    int32_t index;
+    float value;
+};
+
+/* How the vertex stage feeds the pixel stage in a draw with shaders (ref/linkage.py defines
+ * it): the declaration's elements fetched, the vertex shader's inputs, the clip position and
+ * point size, the varyings (only what the pixel stage reads) and the pixel shader's inputs and
+ * outputs. Fixed-function vertex processing gives its colours (D3D9EMU_SRC_FF) and fetched
+ * elements; a fixed-function pixel stage reads varyings 0-3 as its colour. */
+struct d3d9emu_link {
+    uint32_t nfetch;           /* element arrays fetched: fetch[j] the element, -1: (0, 0, 0, 0) */
+    int32_t fetch[16];
+    uint32_t nvin;             /* vertex shader inputs: register vin_reg[k] <- array vin_src[k] / 4, comp % 4 */
+    uint32_t vin_reg[64];
+    uint8_t vin_src[64];
+    int32_t vin_psize;         /* the register that gets D3DRS_POINTSIZE (oPts' stage default), or -1 */
+    struct d3d9emu_vsrc pos[4];   /* clip position (vertex shader draws) */
+    struct d3d9emu_vsrc psize;
+    uint32_t nv;
+    struct d3d9emu_vsrc vary[40];
+    uint64_t flat_mask;        /* the COLOR varyings, which D3DSHADE_FLAT takes from the provoking vertex */
+    uint32_t npin;
+    struct d3d9emu_psrc pin[48];
+    int32_t color[4];          /* the pixel shader's oC0 registers (-1: 0) and oDepth (-1: none) */
+    int32_t depth;
+};
+
 /* The device state a draw reads. rs[] is indexed by D3DRS_*; lights[] holds the first
  * num_lights enabled lights in index order (D3D9 uses at most 8, docs/behaviour.md §3.7). */
 struct d3d9emu_state {
@@ -63,6 +156,9 @@ struct d3d9emu_state {
     struct d3d9emu_target target;
     uint32_t options;
     uint32_t threads;          /* 1: one thread; 2: two; 0: two where the machine has them */
+    struct d3d9emu_stage vs;   /* shaders: the bound ones and their constants */
+    struct d3d9emu_stage ps;
+    const struct d3d9emu_link *link;   /* the draw's linkage; NULL: no shader runs */
 };
 
 /* A vertex declaration, classified once at creation: for each input the fixed-function
@@ -125,6 +221,9 @@ struct d3d9emu_stats {
     uint64_t deferred_draws;   /* shared draws that returned before the worker had finished */
     uint64_t queued_draws;     /* small draws rasterized whole by the worker (queue.c) */
     uint64_t draws_beside_queue; /* small draws rasterized by the caller while the worker drew */
+    uint64_t shaded_vertices;  /* vertices a vertex shader ran on */
+    uint64_t shaded_fragments; /* fragments a pixel shader ran on (those that passed early depth) */
+    uint64_t shader_blocks;    /* blocks of 16 lanes the pixel shader ran */
 };
 
 /* Output of d3d9emu_process_vertices: one record per vertex. */
@@ -160,7 +259,8 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *ctx, const struct d3d9emu_draw *dra
 /* Wait for the worker thread's part of the last draw (see schedule.c): before reading or
  * releasing a surface, or reading the counters. */
 void d3d9emu_finish(struct d3d9emu_context *ctx);
+/* clip: NULL, or 4 doubles a vertex for the clip-space positions (d3d9emu.compare) */
 HRESULT d3d9emu_process_vertices(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw,
-                                 uint32_t count, struct d3d9emu_processed_vertex *out);
+                                 uint32_t count, struct d3d9emu_processed_vertex *out, double *clip);
 
 #endif

@@ -183,6 +183,162 @@ static void derive_lighting(struct device *dev, struct draw_state *d, const stru
     }
 }
 
+/* ---- shaders ---- */
+
+static int grow(void **p, size_t *cap, size_t n, size_t size)
+{
+    if (n <= *cap) return 1;
+    void *q = realloc(*p, n * size);
+    if (!q) return 0;
+    *p = q;
+    *cap = n;
+    return 1;
+}
+
+static int vsrc_ok(const struct d3d9emu_vsrc *v, const struct d3d9emu_link *L, uint32_t vs_regs)
+{
+    switch (v->kind) {
+    case D3D9EMU_SRC_CONST: case D3D9EMU_SRC_POINT_SIZE: break;
+    case D3D9EMU_SRC_VS: if (v->index < 0 || (uint32_t)v->index >= vs_regs) return 0; break;
+    case D3D9EMU_SRC_FF: if (v->index < 0 || v->index >= 8) return 0; break;
+    case D3D9EMU_SRC_FETCH: if (v->index < 0 || (uint32_t)v->index / 4 >= L->nfetch) return 0; break;
+    default: return 0;
+    }
+    return v->add < 0 || (v->kind != D3D9EMU_SRC_FETCH && v->kind != D3D9EMU_SRC_FF && (uint32_t)v->add < vs_regs);
+}
+
+static int shader_ok(const struct d3d9emu_shader *sh)
+{
+    const struct d3d9emu_vm *vm = sh->vm;
+    if (!vm) return 0;
+    for (uint32_t k = 0; k < sh->npro; k++)
+        if (sh->pro_reg[k] >= vm->nregs) return 0;
+    return sh->max_int < 65536 && sh->max_bool < 65536;
+}
+
+int check_shaders(const struct d3d9emu_state *s, const struct d3d9emu_vdecl *decl)
+{
+    const struct d3d9emu_link *L = s->link;
+    if (!L) return 1;
+    const struct d3d9emu_shader *vs = decl->pretransformed ? NULL : s->vs.shader, *ps = s->ps.shader;
+    if ((vs && !shader_ok(vs)) || (ps && !shader_ok(ps))) return 0;
+    const uint32_t vregs = vs ? vs->vm->nregs : 0, pregs = ps ? ps->vm->nregs : 0;
+    if (L->nfetch > MAX_FETCH || L->nvin > ARRAY_LEN(L->vin_reg) || L->nv > MAXV || L->npin > ARRAY_LEN(L->pin))
+        return 0;
+    for (uint32_t j = 0; j < L->nfetch; j++)
+        if (L->fetch[j] >= (int32_t)decl->num_elements) return 0;
+    if (vs) {
+        for (uint32_t k = 0; k < L->nvin; k++)
+            if (L->vin_reg[k] >= vregs || L->vin_src[k] / 4u >= L->nfetch) return 0;
+        if (L->vin_psize >= 0 && (uint32_t)L->vin_psize >= vregs) return 0;
+        for (int c = 0; c < 4; c++)
+            if (!vsrc_ok(&L->pos[c], L, vregs)) return 0;
+        if (!vsrc_ok(&L->psize, L, vregs)) return 0;
+    }
+    for (uint32_t j = 0; j < L->nv; j++) {
+        const struct d3d9emu_vsrc *v = &L->vary[j];
+        if (!vsrc_ok(v, L, vregs)) return 0;
+        /* without a vertex shader the varyings come from the fixed-function stage */
+        if (!vs && (v->kind == D3D9EMU_SRC_VS || v->add >= 0)) return 0;
+        if (vs && v->kind == D3D9EMU_SRC_FF) return 0;
+    }
+    if (ps) {
+        for (uint32_t k = 0; k < L->npin; k++) {
+            const struct d3d9emu_psrc *p = &L->pin[k];
+            if (p->reg >= pregs || p->kind > D3D9EMU_PIN_FACE) return 0;
+            if (p->kind == D3D9EMU_PIN_VARYING && (p->index < 0 || (uint32_t)p->index >= L->nv)) return 0;
+        }
+        for (int c = 0; c < 4; c++)
+            if (L->color[c] >= 0 && (uint32_t)L->color[c] >= pregs) return 0;
+        if (L->depth >= 0 && (uint32_t)L->depth >= pregs) return 0;
+    } else if (L->nv < 4) {
+        return 0;                    /* the fixed-function pixel stage reads varyings 0-3 */
+    }
+    return 1;
+}
+
+/* One shader stage of the draw: the constants the program reads copied into the snapshot
+ * (the shader's def/defi/defb values over the device's), the prologue run, its results kept
+ * (docs/shader-vm.md). which: 0 vertex, 1 pixel. Returns 0 without memory. */
+static int derive_stage(struct device *dev, struct draw_state *d, struct stage_draw *sd, const struct d3d9emu_stage *st,
+                        int which)
+{
+    const struct d3d9emu_shader *sh = st->shader;
+    const struct d3d9emu_vm *vm = sh->vm;
+    struct stage_store *ss = &dev->store[d->slot][which];
+    struct d3d9emu_vm_uniforms u = {st->f, st->nf, NULL, 0, NULL, 0};
+    if (sh->relative) {
+        if (!grow((void **)&ss->f, &ss->nf, (size_t)st->nf * 4 + 4, sizeof(float))) return 0;
+        memcpy(ss->f, st->f, (size_t)st->nf * 4 * sizeof(float));
+        for (uint32_t k = 0; k < sh->ndef_f; k++)
+            if (sh->def_f_reg[k] < st->nf) memcpy(ss->f + 4 * (size_t)sh->def_f_reg[k], sh->def_f + 4 * k, 16);
+        u.f = ss->f;
+    }
+    const uint32_t ni = (uint32_t)(sh->max_int + 1), nb = (uint32_t)(sh->max_bool + 1);
+    if (!grow((void **)&ss->i, &ss->ni, (size_t)ni * 4 + 4, sizeof(int32_t))) return 0;
+    if (!grow((void **)&ss->b, &ss->nb, (size_t)nb + 1, sizeof(uint32_t))) return 0;
+    for (uint32_t k = 0; k < ni; k++)
+        for (int c = 0; c < 4; c++) ss->i[4 * k + c] = k < st->ni ? st->i[4 * k + c] : 0;
+    for (uint32_t k = 0; k < sh->ndef_i; k++)
+        if (sh->def_i_reg[k] < ni) memcpy(ss->i + 4 * (size_t)sh->def_i_reg[k], sh->def_i + 4 * k, 16);
+    for (uint32_t k = 0; k < nb; k++) ss->b[k] = k < st->nb && st->b[k] != 0;
+    for (uint32_t k = 0; k < sh->ndef_b; k++)
+        if (sh->def_b_reg[k] < nb) ss->b[sh->def_b_reg[k]] = sh->def_b[k] != 0;
+    u.i = ss->i;
+    u.ni = ni;
+    u.b = ss->b;
+    u.nb = nb;
+    sd->vm = vm;
+    sd->exec = d->options & D3D9EMU_OPT_NO_SIMD ? d3d9emu_vm_exec_portable : d3d9emu_vm_exec_native;
+    if (!grow((void **)&ss->pro, &ss->npro, (size_t)sh->npro + 1, sizeof(float))) return 0;
+    if (vm->body) {
+        /* the prologue: once per draw, here */
+        const size_t bytes = (size_t)D3D9EMU_VM_MAX_REGS * D3D9EMU_VM_LANES * sizeof(float);
+        if (!dev->vm_scratch) dev->vm_scratch = aligned_alloc(64, bytes);
+        if (!dev->vm_scratch) return 0;
+        float *regs = dev->vm_scratch;
+        memset(regs, 0, (size_t)vm->nregs * D3D9EMU_VM_LANES * sizeof(float));
+        uint32_t killed = 0, saved = vm_fp_enter();
+        sd->exec(vm, &u, regs, 0, (1u << D3D9EMU_VM_LANES) - 1, &killed);
+        vm_fp_leave(saved);
+        for (uint32_t k = 0; k < sh->npro; k++) ss->pro[k] = regs[(size_t)sh->pro_reg[k] * D3D9EMU_VM_LANES];
+    }
+    sd->npro = vm->body ? sh->npro : 0;
+    sd->pro_reg = sh->pro_reg;
+    sd->pro_val = ss->pro;
+    /* the body reads the snapshot's copies only: the device's float file when relative */
+    if (!sh->relative) {
+        u.f = NULL;
+        u.nf = 0;
+    }
+    sd->u = u;
+    return 1;
+}
+
+/* The shaders of a draw (docs/shader-vm.md): the linkage Python made for it, and each stage
+ * that runs a program. Returns 0 without memory. */
+static int derive_shaders(struct device *dev, struct draw_state *d, const struct d3d9emu_vdecl *decl)
+{
+    const struct d3d9emu_state *s = &dev->state;
+    d->link_on = s->link != NULL;
+    d->vs_on = d->ps_on = 0;
+    d->flat_mask = ~(uint64_t)0;
+    if (!d->link_on) return 1;
+    d->link = *s->link;
+    d->vs_on = s->vs.shader != NULL && !decl->pretransformed;
+    d->ps_on = s->ps.shader != NULL;
+    d->nv = (int)d->link.nv;
+    d->flat_mask = d->link.flat_mask;
+    /* a pixel shader replaces the per-pixel lighting; a linkage forms the fixed-function
+     * colour itself */
+    d->phong = 0;
+    d->fold_specular = 0;
+    d->phong_c0 = d->phong_c1 = -1;
+    if (d->vs_on && !derive_stage(dev, d, &d->vs, &s->vs, 0)) return 0;
+    if (d->ps_on && !derive_stage(dev, d, &d->ps, &s->ps, 1)) return 0;
+    return 1;
+}
+
 /* The snapshot to derive this draw into: the current one, unless a job holds it - then a free
  * slot, starting from a copy of it (the parts that did not change are kept, not recomputed). */
 static struct draw_state *writable_snapshot(struct device *dev)
@@ -191,10 +347,14 @@ static struct draw_state *writable_snapshot(struct device *dev)
     if (cur && atomic_load_explicit(&cur->holds, memory_order_acquire) == 0) return cur;
     for (int i = 0; i < DRAW_STATES; i++) {
         struct draw_state *d = dev->slot[i];
-        if (!d) d = dev->slot[i] = calloc(1, sizeof(*d));   /* holds 0 */
-        if (!d) return NULL;
+        if (!d) {
+            d = dev->slot[i] = calloc(1, sizeof(*d));   /* holds 0 */
+            if (!d) return NULL;
+            d->slot = i;
+        }
         if (d == cur || atomic_load_explicit(&d->holds, memory_order_acquire) != 0) continue;
         if (cur) memcpy(d, cur, sizeof(*d));
+        d->slot = i;
         atomic_store_explicit(&d->holds, 0, memory_order_relaxed);
         dev->cur = d;
         return d;
@@ -235,6 +395,7 @@ struct draw_state *derive_state(struct device *dev, const struct d3d9emu_vdecl *
         d->options = s->options;
     }
     derive_lighting(dev, d, decl, view || lights || rs || decl != dev->last_decl);
+    if (!derive_shaders(dev, d, decl)) return NULL;
     /* the span functions for these states (fragment.c) */
     d->span = choose_span(d, &d->small);
     memcpy(&dev->last, s, sizeof(*s));
@@ -245,7 +406,19 @@ struct draw_state *derive_state(struct device *dev, const struct d3d9emu_vdecl *
 
 void device_free(struct device *dev)
 {
-    for (int i = 0; i < DRAW_STATES; i++) free(dev->slot[i]);
+    for (int i = 0; i < DRAW_STATES; i++) {
+        free(dev->slot[i]);
+        for (int w = 0; w < 2; w++) {
+            struct stage_store *ss = &dev->store[i][w];
+            free(ss->f);
+            free(ss->i);
+            free(ss->b);
+            free(ss->pro);
+        }
+    }
+    memset(dev->store, 0, sizeof(dev->store));
+    free(dev->vm_scratch);
+    dev->vm_scratch = NULL;
     memset(dev->slot, 0, sizeof(dev->slot));
     dev->cur = NULL;
 }

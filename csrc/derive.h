@@ -14,6 +14,16 @@
  * one deferred draw at a time). */
 #define DRAW_STATES 8
 
+/* A snapshot's own copies of a shader stage's constants and prologue values (grown on demand;
+ * a held snapshot's are never touched). */
+struct stage_store {
+    float *f;
+    int32_t *i;
+    uint32_t *b;
+    float *pro;
+    size_t nf, ni, nb, npro;      /* capacities, in values */
+};
+
 /* The device state: read-only during a draw (the stages read their snapshot). */
 struct device {
     struct d3d9emu_state state;           /* what Python writes */
@@ -22,7 +32,13 @@ struct device {
     int cached, lighting_fresh;
     struct draw_state *cur;               /* the current snapshot (one of slot[]) */
     struct draw_state *slot[DRAW_STATES]; /* allocated on first use */
+    struct stage_store store[DRAW_STATES][2];   /* per snapshot: the vertex and pixel shader's */
+    float *vm_scratch;                    /* the register file prologues run in */
 };
+
+/* Whether the shaders and linkage Python described are safe to run with this declaration:
+ * every register, element and varying index inside its array (derive_shaders trusts them). */
+int check_shaders(const struct d3d9emu_state *s, const struct d3d9emu_vdecl *decl);
 
 /* The draw's snapshot, derived from dev->state and the declaration; NULL when every snapshot
  * is held or out of memory (wait for the jobs, then try again). */

@@ -52,7 +52,12 @@ static HRESULT validate_draw(struct context *ctx, const struct d3d9emu_draw *dra
 {
     ctx->error.index_position = -1;
     ctx->error.vertex = -1;
-    if (!draw->decl || draw->decl->position < 0) return (HRESULT)D3DERR_INVALIDCALL;
+    if (!draw->decl) return (HRESULT)D3DERR_INVALIDCALL;
+    /* a vertex shader reads what it declares; anything else needs a position */
+    const struct d3d9emu_state *s = &ctx->dev.state;
+    const int vs = s->link && s->vs.shader && !draw->decl->pretransformed;
+    if (!vs && draw->decl->position < 0) return (HRESULT)D3DERR_INVALIDCALL;
+    if (!check_shaders(s, draw->decl)) return (HRESULT)D3DERR_INVALIDCALL;
     uint64_t nidx = primitive_vertices(draw->primitive_type, draw->primitive_count);
     if (nidx == 0) return (HRESULT)D3DERR_INVALIDCALL;
     if (draw->index_size != 0 && draw->index_size != 2 && draw->index_size != 4)
@@ -82,13 +87,14 @@ HRESULT d3d9emu_draw(struct d3d9emu_context *c, const struct d3d9emu_draw *draw)
     if (hr != D3D_OK) return hr;
     struct draw_state *d = derive(ctx, draw->decl);              /* derive */
     if (!d) return (HRESULT)E_OUTOFMEMORY;
+    if ((d->vs_on || d->ps_on) && !reserve_vm_registers(ctx)) return (HRESULT)E_OUTOFMEMORY;
     hr = run_pipeline(ctx, d, draw, first, n);                   /* the pipeline, on one thread or two */
     if (hr == D3D_OK) ctx->stats.draws++;
     return hr;
 }
 
 HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu_draw *draw,
-                                 uint32_t count, struct d3d9emu_processed_vertex *out)
+                                 uint32_t count, struct d3d9emu_processed_vertex *out, double *clip)
 {
     struct context *ctx = (struct context *)c;
     struct d3d9emu_draw pts = *draw;
@@ -100,17 +106,19 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
     if (count == 0) return D3D_OK;
     HRESULT hr = validate_draw(ctx, &pts, &first, &n);
     if (hr != D3D_OK) return hr;
-    if (!reserve_scratch(&ctx->vs, n)) return (HRESULT)E_OUTOFMEMORY;
     const struct draw_state *derived = derive(ctx, pts.decl);
     if (!derived) return (HRESULT)E_OUTOFMEMORY;
+    if (!reserve_scratch(&ctx->vs, n, derived)) return (HRESULT)E_OUTOFMEMORY;
+    if ((derived->vs_on || derived->ps_on) && !reserve_vm_registers(ctx)) return (HRESULT)E_OUTOFMEMORY;
     struct draw_state d = *derived;
+    if (d.link_on && d.nv != 8) return (HRESULT)D3DERR_INVALIDCALL;   /* COLOR0 and COLOR1, from Python */
     d.nv = 8;                      /* always report the specular colour, apart */
     d.fold_specular = 0;
     d.phong = 0;                   /* the lit colours, even when drawing would light per pixel */
     struct raster *r = &ctx->raster[0];
     raster_begin(r, &d, 0, 1);
     struct scratch *vs = &ctx->vs;
-    fetch_inputs(vs, &pts, first, 0, n);
+    fetch_inputs(&d, vs, &pts, first, 0, n);
     process_vertices(r, vs, pts.decl, 0, n);
     for (uint32_t i = 0; i < n; i++) {
         struct pvert *p = &vs->pv[i];
@@ -123,6 +131,7 @@ HRESULT d3d9emu_process_vertices(struct d3d9emu_context *c, const struct d3d9emu
         out[i].rhw = p->rhw;
         memcpy(out[i].diffuse, vs->vary + (size_t)i * 8, 16);
         memcpy(out[i].specular, vs->vary + (size_t)i * 8 + 4, 16);
+        if (clip) memcpy(clip + 4 * (size_t)i, p->clip, sizeof(p->clip));
     }
     return D3D_OK;
 }

@@ -115,12 +115,25 @@ static void fetch_one(const struct d3d9emu_draw *draw, int elem, uint32_t first,
     for (uint32_t i = 0; i < n; i++) decode(type, base + (size_t)i * s->stride, out[i]);
 }
 
-/* Inputs of local vertices [k0, k1) of the run starting at vertex number first. */
-void fetch_inputs(struct scratch *vs, const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0, uint32_t k1)
+/* Inputs of local vertices [k0, k1) of the run starting at vertex number first: those the
+ * fixed-function vertex stage reads, or a vertex shader's; and the elements the draw's
+ * linkage fetches (a vertex shader's inputs, or the texture coordinates and other elements a
+ * pixel shader reads). An element the declaration lacks reads (0, 0, 0, 0) (Wine visual.c
+ * test_vshader_input: newer Windows drivers give 0). */
+void fetch_inputs(const struct draw_state *d, struct scratch *vs, const struct d3d9emu_draw *draw, uint32_t first,
+                  uint32_t k0, uint32_t k1)
 {
     const struct d3d9emu_vdecl *decl = draw->decl;
     struct fetched *in = &vs->in;
     const uint32_t v0 = first + k0, n = k1 - k0;
+    if (d->link_on) {
+        for (uint32_t j = 0; j < d->link.nfetch; j++) {
+            float (*out)[4] = ext_array(vs, j) + k0;
+            if (d->link.fetch[j] >= 0) fetch_one(draw, d->link.fetch[j], v0, n, out);
+            else memset(out, 0, (size_t)n * sizeof(*out));
+        }
+        if (d->vs_on) return;
+    }
     fetch_one(draw, decl->position, v0, n, in->pos + k0);
     if (decl->normal >= 0) fetch_one(draw, decl->normal, v0, n, in->normal + k0);
     if (decl->color[0] >= 0) fetch_one(draw, decl->color[0], v0, n, in->color0 + k0);

@@ -194,6 +194,7 @@ span_fn choose_span(const struct draw_state *d, small_fn *small)
 {
     const struct frag_state *fs = &d->fs;
     *small = NULL;
+    if (d->ps_on) return span_shader;        /* pixel_shader.c */
     if (d->options & D3D9EMU_OPT_FORCE_GENERIC || d->phong) return span_generic;
     if (fs->alphatest || fs->blend || fs->writemask != 0xf) return span_generic;
     if (d->target.color_format != D3DFMT_A8R8G8B8 && d->target.color_format != D3DFMT_X8R8G8B8)
@@ -222,6 +223,10 @@ void fragment_single(struct raster *r, int x, int y, double z, const float *var)
     if (x < r->d->rx0 || x >= r->d->rx1 || y < r->d->ry0 || y >= r->d->ry1) return;
     if (!owns_row(r, y)) return;
     r->stats.fragments++;
+    if (r->d->ps_on) {
+        shader_fragment(r, x, y, z, var);     /* pixel_shader.c */
+        return;
+    }
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     uint32_t zq = 0;
     float zf = 0.0f;

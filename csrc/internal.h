@@ -17,6 +17,7 @@
 #include <stdint.h>
 #include <string.h>
 #include "d3d9emu.h"
+#include "shader_vm_internal.h"
 
 /* The AVX-512 loops (fragment_avx512.c, light.c, vertex.c) and their portable C twins: chosen
  * at build time by the compiler's target (-march=native), at run time by D3D9EMU_OPT_NO_SIMD. */
@@ -42,6 +43,12 @@ _Static_assert(ARRAY_LEN(((struct d3d9emu_draw *)0)->streams) == D3D9EMU_MAX_STR
 _Static_assert(ARRAY_LEN(((struct d3d9emu_vdecl *)0)->elements) == MAXD3DDECLLENGTH, "D3D9's limit");
 _Static_assert(ARRAY_LEN(((struct d3d9emu_vdecl *)0)->texcoord) == D3D9EMU_MAX_TEXCOORDS, "one per set");
 _Static_assert(ARRAY_LEN(((struct d3d9emu_processed_vertex *)0)->diffuse) == 4, "rgba");
+#define LINK_FIELD(f) (((struct d3d9emu_link *)0)->f)
+_Static_assert(ARRAY_LEN(LINK_FIELD(vary)) == D3D9EMU_MAX_VARYINGS, "a source per varying");
+_Static_assert(ARRAY_LEN(LINK_FIELD(vin_reg)) == ARRAY_LEN(LINK_FIELD(vin_src)), "vertex shader inputs");
+_Static_assert(D3D9EMU_MAX_VARYINGS <= 64, "flat_mask has a bit per varying");
+_Static_assert(D3D9EMU_VM_LANES == 16, "the shader stages gather blocks of 16");
+#define MAX_FETCH ARRAY_LEN(LINK_FIELD(fetch))
 
 /* Clip-code bits: which plane of the clip volume a vertex is outside of. The w plane comes
  * first: a cut made at tiny w must still be bounded by the guard-band planes that follow. */
@@ -88,7 +95,18 @@ struct scratch {
     struct fetched in;
     void *in_block;
     size_t cap;
+    /* draws with shaders: the elements the link fetches (nfetch float4 arrays of cap vertices)
+     * and, after them, the fixed-function colours (8 floats a vertex), ext_arrays in all */
+    float *ext;
+    size_t ext_arrays;
 };
+
+/* Fetched element array j of a draw with shaders, and the fixed-function colours after the
+ * nfetch arrays. */
+static inline float (*ext_array(const struct scratch *vs, uint32_t j))[4]
+{
+    return (float (*)[4])(vs->ext + (size_t)j * vs->cap * 4);
+}
 
 /* Depth formats by storage class. */
 enum depth_class { DEPTH_NONE, DEPTH_16, DEPTH_24, DEPTH_32, DEPTH_32F };
@@ -155,6 +173,16 @@ struct lighting {
 _Static_assert(PHONG_COLORS + 8 <= MAXV, "Phong's varyings fit a vertex");
 _Static_assert(8 <= MAXV, "ProcessVertices keeps diffuse and specular apart: 8 varyings");
 
+/* Fragments gathered for the pixel shader (pixel_shader.c): lane l is pixel (x[l], y[l]),
+ * its inputs in the lanes of the VM's input registers, its quantised depth in zq / zf when
+ * the depth test ran before the shader. Lanes n.. have y -1. */
+struct ps_block {
+    int n;
+    int32_t x[16], y[16];
+    uint32_t zq[16];
+    float zf[16];
+};
+
 struct raster;
 struct tri;
 /* A span function draws the pixels [xl, xr] of row y of a set-up triangle. */
@@ -163,6 +191,18 @@ typedef void (*span_fn)(struct raster *r, const struct tri *t, int y, int xl, in
  * its snapped vertices in clockwise order. */
 typedef void (*small_fn)(struct raster *r, const struct tri *t, const int64_t X[3], const int64_t Y[3],
                          int row0, int row1);
+
+/* A shader stage of one draw: its program, the constants the program reads (the snapshot's
+ * copies, def/defi/defb values in place) and what the prologue left for the body, one value a
+ * register (every lane holds it). */
+struct stage_draw {
+    const struct d3d9emu_vm *vm;
+    vm_exec_fn exec;             /* the native or (D3D9EMU_OPT_NO_SIMD) the portable VM */
+    struct d3d9emu_vm_uniforms u;
+    uint32_t npro;
+    const uint32_t *pro_reg;     /* the shader's list (it outlives every draw that uses it) */
+    const float *pro_val;        /* the snapshot's values */
+};
 
 /* One draw's snapshot of the device state: everything a stage reads, derived from struct
  * d3d9emu_state when the draw starts (derive_state). It never changes while a draw or a job
@@ -193,6 +233,14 @@ struct draw_state {
     uint32_t options;            /* D3D9EMU_OPT_* */
     span_fn span;                /* the span function for these states (choose_span) */
     small_fn small;              /* and the small-triangle path, or NULL */
+    /* shaders (derive_shaders): link_on when the varyings come from d3d9emu_link (a shader
+     * runs), vs_on / ps_on when the vertex / pixel shader does; the pixel stage is fixed
+     * function on varyings 0-3 without ps_on */
+    int link_on, vs_on, ps_on;
+    struct stage_draw vs, ps;
+    struct d3d9emu_link link;
+    uint64_t flat_mask;          /* the varyings D3DSHADE_FLAT takes from the provoking vertex */
+    int slot;                    /* which of the device's snapshots this is (derive.h) */
     atomic_int holds;            /* jobs that may still read it after their call returned */
 };
 
@@ -221,7 +269,8 @@ struct tri {
     float diwdx;
     double rv[MAXV], dady[MAXV];  /* varyings (times 1/w when persp) at (col0, y) */
     float dadx[MAXV];
-    float flat[4];               /* provoking-vertex colour for D3DSHADE_FLAT */
+    float flat[MAXV];            /* provoking-vertex varyings for D3DSHADE_FLAT */
+    float face;                  /* vFace: +1 clockwise on screen, -1 counter-clockwise */
 };
 
 
@@ -237,6 +286,10 @@ struct raster {
     span_fn span;                 /* the span function and small-triangle path for d */
     small_fn small;               /* NULL when no small-triangle path applies */
     struct d3d9emu_stats stats;   /* this thread's pipeline counters, added to the context's */
+    /* shaders: this thread's VM register files (D3D9EMU_VM_MAX_REGS registers each, allocated
+     * on the context's first shader draw) and the pixel shader's block being gathered */
+    float *vsregs, *psregs;
+    struct ps_block blk;
 };
 
 /* Bind a thread's raster state to a draw, as part tid of nthreads (the rows all its own when
@@ -326,11 +379,12 @@ static inline void index_range(const struct d3d9emu_draw *draw, uint64_t i0, uin
 }
 
 /* context.c */
-int reserve_scratch(struct scratch *vs, size_t n);
+int reserve_scratch(struct scratch *vs, size_t n, const struct draw_state *d);
 void free_scratch(struct scratch *vs);
 
 /* fetch.c */
-void fetch_inputs(struct scratch *vs, const struct d3d9emu_draw *draw, uint32_t first, uint32_t k0, uint32_t k1);
+void fetch_inputs(const struct draw_state *d, struct scratch *vs, const struct d3d9emu_draw *draw, uint32_t first,
+                  uint32_t k0, uint32_t k1);
 
 /* vertex.c */
 void process_vertices(struct raster *r, struct scratch *vs, const struct d3d9emu_vdecl *decl, uint32_t k0,
@@ -359,6 +413,16 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
 span_fn choose_span(const struct draw_state *d, small_fn *small);
 void fragment_single(struct raster *r, int x, int y, double z, const float *var);
 
+/* vertex_shader.c */
+void shader_vertices(struct raster *r, struct scratch *vs, uint32_t k0, uint32_t k1);
+void link_ff_vertices(const struct raster *r, struct scratch *vs, uint32_t k0, uint32_t k1);
+
+/* pixel_shader.c */
+void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr);
+void shader_fragment(struct raster *r, int x, int y, double z, const float *var);
+void shader_flush(struct raster *r);
+void shader_bind(struct raster *r);
+
 /* lines.c */
 void draw_line(struct raster *r, const struct pvert *a, const struct pvert *b, const float *va, const float *vb,
                const float *provoking);
@@ -372,6 +436,13 @@ static inline void raster_begin(struct raster *r, const struct draw_state *d, in
     r->split_y = d->ry1;
     r->span = d->span;
     r->small = d->small;
+    if (d->vs_on || d->ps_on) shader_bind(r);
+}
+
+/* The end of a walk over a draw's primitives: the pixel shader's last block. */
+static inline void raster_end(struct raster *r)
+{
+    if (r->d->ps_on) shader_flush(r);
 }
 
 /* helpers */

@@ -67,14 +67,17 @@ static void raster_line(struct raster *r, const struct pvert *a, const struct pv
         if (s < 0.0) s = 0.0;
         if (s > 1.0) s = 1.0;
         double z = (double)a->sz + s * ((double)b->sz - (double)a->sz);
-        if (flat) {
-            memcpy(var, flat, (size_t)nv * sizeof(float));
-        } else {
-            double iw = (double)a->rhw + s * ((double)b->rhw - (double)a->rhw);
-            for (int k = 0; k < nv; k++) {
-                double pa = (double)va[k] * a->rhw, pb = (double)vb[k] * b->rhw;
-                var[k] = (float)((pa + s * (pb - pa)) / iw);
+        /* D3DSHADE_FLAT: the provoking vertex's varyings, the COLOR ones when shaders link
+         * the stages (flat_mask) */
+        const uint64_t fm = flat ? d->flat_mask : 0;
+        double iw = (double)a->rhw + s * ((double)b->rhw - (double)a->rhw);
+        for (int k = 0; k < nv; k++) {
+            if ((fm >> k) & 1) {
+                var[k] = flat[k];
+                continue;
             }
+            double pa = (double)va[k] * a->rhw, pb = (double)vb[k] * b->rhw;
+            var[k] = (float)((pa + s * (pb - pa)) / iw);
         }
         int px = (int)(xmajor ? i : j), py = (int)(xmajor ? j : i);
         fragment_single(r, px, py, z, var);

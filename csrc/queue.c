@@ -112,7 +112,7 @@ int queue_draw(struct context *ctx, struct draw_state *d, const struct d3d9emu_d
     struct raster_job **slot = &q->slot[h % QUEUE_SLOTS];
     if (!*slot) *slot = calloc(1, sizeof(**slot));
     struct raster_job *job = *slot;
-    if (!job || !reserve_scratch(&job->vs, n)) return QUEUE_NOT;
+    if (!job || !reserve_scratch(&job->vs, n, d)) return QUEUE_NOT;
     const size_t bytes = (size_t)nidx * draw->index_size;
     if (bytes > job->index_bytes) {
         void *p = realloc(job->indices, bytes);
@@ -122,7 +122,7 @@ int queue_draw(struct context *ctx, struct draw_state *d, const struct d3d9emu_d
     }
     /* the vertex stage, here, into the job's scratch */
     struct raster *r = &ctx->raster[0];
-    fetch_inputs(&job->vs, draw, first, 0, n);
+    fetch_inputs(d, &job->vs, draw, first, 0, n);
     process_vertices(r, &job->vs, draw->decl, 0, n);
     ctx->stats.vertices += n;
     screen_box(d, n, job);

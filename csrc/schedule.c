@@ -64,7 +64,7 @@ static void run_single(struct raster *r, struct scratch *vs, const struct d3d9em
         }
         return;
     }
-    fetch_inputs(vs, draw, first, 0, n);
+    fetch_inputs(r->d, vs, draw, first, 0, n);
     process_vertices(r, vs, draw->decl, 0, n);
     draw_primitives(r, vs, draw, first);
     r->stats.vertices += n;
@@ -210,7 +210,7 @@ static void run_chunk(struct context *ctx, int tid, const struct d3d9emu_draw *d
     }
     double t0 = now_seconds();
     if (k0 < k1) {
-        fetch_inputs(vs, draw, first, k0, k1);
+        fetch_inputs(r->d, vs, draw, first, k0, k1);
         process_vertices(r, vs, draw->decl, k0, k1);
     }
     if (!job->private_vertices) {
@@ -338,7 +338,7 @@ static void choose_private_vertices(struct scheduler *s)
                               (job->vrange[1][1] - job->vrange[1][0]);
         if (both > (uint64_t)job->n + job->n / 8) return;
     }
-    job->private_vertices = reserve_scratch(&s->worker_vs, job->n);
+    job->private_vertices = reserve_scratch(&s->worker_vs, job->n, job->d);
 }
 
 /* Start the worker on a shared draw (as thread 1); the caller continues as thread 0. The job
@@ -452,7 +452,7 @@ static HRESULT schedule(struct context *ctx, struct draw_state *d, const struct 
 {
     struct raster *r = &ctx->raster[0];
     if (ctx->sched.pending) join_worker(ctx);     /* queued small draws may go on meanwhile */
-    if (!reserve_scratch(&ctx->vs, n)) return (HRESULT)E_OUTOFMEMORY;
+    if (!reserve_scratch(&ctx->vs, n, d)) return (HRESULT)E_OUTOFMEMORY;
     raster_begin(r, d, 0, 1);
     const int threads = want_threads(ctx);
     const uint64_t total = primitive_vertices(draw->primitive_type, draw->primitive_count);
@@ -478,7 +478,7 @@ static HRESULT schedule(struct context *ctx, struct draw_state *d, const struct 
     }
     if (threads && n < THREAD_MIN_VERTICES && (draw->index_size != 0 || draw->primitive_count <= CHUNK_PRIMITIVES)) {
         /* few vertices: transform them here, then share the rasterization if it is large */
-        fetch_inputs(&ctx->vs, draw, first, 0, n);
+        fetch_inputs(d, &ctx->vs, draw, first, 0, n);
         process_vertices(r, &ctx->vs, draw->decl, 0, n);
         ctx->stats.vertices += n;
         const double area = screen_area(&ctx->vs, n);

@@ -110,6 +110,9 @@ static inline void add_thread_stats(struct d3d9emu_stats *s, struct d3d9emu_stat
     s->fragments += w->fragments;
     s->fast_spans += w->fast_spans;
     s->generic_spans += w->generic_spans;
+    s->shaded_vertices += w->shaded_vertices;
+    s->shaded_fragments += w->shaded_fragments;
+    s->shader_blocks += w->shader_blocks;
     memset(w, 0, sizeof(*w));
 }
 

@@ -85,6 +85,7 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
     } else if (area == 0 || (area > 0) != (expect_sign > 0)) {
         return;     /* a sliver of a clipped polygon that snapping turned over (or flattened) */
     }
+    const float face = area > 0 ? 1.0f : -1.0f;   /* vFace, before the winding is made clockwise */
     int o1 = 1, o2 = 2;
     if (area < 0) {             /* traverse everything as clockwise */
         o1 = 2; o2 = 1;
@@ -103,6 +104,7 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
     if (!owns_rows(r, (int)row0, (int)row1)) return;   /* all in the other thread's rows */
 
     struct tri t;
+    t.face = face;
 
     /* Plane equations for depth, 1/w and the varyings, from the snapped positions, evaluated
      * at the anchor (col0, row0). */
@@ -168,7 +170,7 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
         t.dadx[j] = (float)dx;
     }
 #undef PLANE
-    if (d->fs.flat) memcpy(t.flat, provoking, sizeof(t.flat));
+    if (d->fs.flat) memcpy(t.flat, provoking, (size_t)nv * sizeof(float));
 
     if (r->small && t.zint && xmax - xmin < 16 * SUBPIX && ymax - ymin < 16 * SUBPIX) {
         const int64_t cx[3] = {X[order[0]], X[order[1]], X[order[2]]};

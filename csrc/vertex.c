@@ -96,19 +96,27 @@ static void transform_block8(const struct draw_state *d, const float (*pos)[4], 
 }
 #endif
 
+static void unlit_vertices(const struct draw_state *d, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                           uint32_t n, float *vary, int nv);
+
 /* The vertex stage for local vertices [k0, k1) (threads take disjoint ranges). */
 void process_vertices(struct raster *r, struct scratch *vs, const struct d3d9emu_vdecl *decl, uint32_t k0,
                       uint32_t k1)
 {
     const struct draw_state *d = r->d;
-    const int nv = d->nv;
+    if (d->vs_on) {
+        shader_vertices(r, vs, k0, k1);       /* vertex_shader.c */
+        return;
+    }
+    /* with a linkage, the fixed-function colours go to ext, 8 a vertex, for link_ff_vertices */
+    const int nv = d->link_on ? 8 : d->nv;
     const uint32_t n = k1 - k0;
     uint32_t n_done = 0;         /* vertices the SIMD transform has done */
     struct fetched view = {vs->in.pos + k0, vs->in.normal + k0, vs->in.color0 + k0, vs->in.color1 + k0,
                            vs->in.psize + k0};
     const struct fetched *in = &view;
     struct pvert *pv = vs->pv + k0;
-    float *vary = vs->vary + (size_t)k0 * nv;
+    float *vary = (d->link_on ? ext_array(vs, d->link.nfetch)[0] : vs->vary) + (size_t)k0 * nv;
 
     if (decl->pretransformed) {
         /* XYZRHW: x, y are screen pixels, z is depth, rhw = 1/w (0 read as 1, as Wine and
@@ -174,11 +182,15 @@ void process_vertices(struct raster *r, struct scratch *vs, const struct d3d9emu
         phong_vertices(r, in, n, vary, nv);
         return;
     }
-    if (d->lit) {
-        light_vertices(r, decl, in, n, vary, nv);
-        return;
-    }
-    /* Lighting off or pre-transformed: the vertex colours, else white and black (docs/behaviour.md §3.6). */
+    if (d->lit) light_vertices(r, decl, in, n, vary, nv);
+    else unlit_vertices(d, decl, in, n, vary, nv);
+    if (d->link_on) link_ff_vertices(r, vs, k0, k1);      /* vertex_shader.c */
+}
+
+/* Lighting off or pre-transformed: the vertex colours, else white and black (docs/behaviour.md §3.6). */
+static void unlit_vertices(const struct draw_state *d, const struct d3d9emu_vdecl *decl, const struct fetched *in,
+                           uint32_t n, float *vary, int nv)
+{
     const int fold = d->fold_specular && decl->color[1] >= 0;
     for (uint32_t i = 0; i < n; i++) {
         float *o = vary + (size_t)i * nv;

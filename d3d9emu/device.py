@@ -30,6 +30,7 @@ from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, fo
 from .types import (D3DDECL_END, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS, D3DRECT,
                     D3DVIEWPORT9, RECT)
 from .vertexdecl import IDirect3DVertexDeclaration9, elements_from_fvf
+from .vm.stage import HalShader, build_link
 
 D3D_OK = lib.D3D_OK
 _U32 = 0xFFFFFFFF
@@ -164,6 +165,8 @@ class IDirect3DDevice9(Unknown):
         self._capture_dir = os.environ.get("D3D9EMU_CAPTURE_DIR") or None
         self.frame_count = 0
         self._shaders = ShaderBindings(flags)
+        self._links = {}
+        self._linked = False
         self._create_swap_chain(pp)
         self._reset_state()
 
@@ -223,10 +226,58 @@ class IDirect3DDevice9(Unknown):
         self._software_vp = bool(self._flags & lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING)
         self._shaders.reset()
         self._shaders.software = self._software_vp
+        self._wire_shader_state()
 
     def _finish_draws(self):
         """Wait for the worker thread's part of the last draw (csrc/schedule.c)."""
         lib.d3d9emu_finish(self._ctx)
+
+    def _wire_shader_state(self):
+        """Point the C state at the constant files (after creation and every reset, which
+        clears the state); no shader, no linkage."""
+        st = self._state
+        self._links = {}
+        for stage, consts in ((st.vs, self._shaders.vs_consts), (st.ps, self._shaders.ps_consts)):
+            stage.shader = ffi.NULL
+            stage.f = ffi.cast("float *", ffi.from_buffer(consts.f))
+            stage.nf = len(consts.f)
+            stage.i = ffi.cast("int32_t *", ffi.from_buffer(consts.i))
+            stage.ni = len(consts.i)
+            stage.b = ffi.cast("int32_t *", ffi.from_buffer(consts.b))
+            stage.nb = len(consts.b)
+        st.link = ffi.NULL
+        self._linked = False
+
+    def _link_shaders(self, colors=False):
+        """Describe the draw's shaders to the C device (d3d9emu/vm/stage.py): the programs
+        that run, the vertex-processing mode's float registers and the linkage, cached per
+        vertex shader, pixel shader, declaration and D3DRS_SPECULARENABLE. colors:
+        ProcessVertices (the vertex shader's COLOR0 and COLOR1, no pixel stage)."""
+        sh = self._shaders
+        st = self._state
+        decl = self._decl
+        uses_vs = sh.vs is not None and not decl.pretransformed
+        vs = sh.vs._hal.variant(sh.vs_consts.i) if uses_vs else None
+        ps = sh.ps._hal.variant(sh.ps_consts.i) if sh.ps is not None and not colors else None
+        if vs is None and ps is None:
+            if self._linked:
+                st.link = ffi.NULL
+                st.vs.shader = st.ps.shader = ffi.NULL
+                self._linked = False
+            return
+        spec = ps is None and not colors and bool(self._rs[lib.D3DRS_SPECULARENABLE])
+        key = (vs, ps, decl, spec, colors)
+        link = self._links.get(key)
+        if link is None:
+            if len(self._links) >= 256:
+                self._finish_draws()
+                self._links.clear()
+            link = self._links[key] = build_link(vs, ps, decl, spec, colors)
+        st.link = link.c
+        st.vs.shader = vs.c if vs is not None else ffi.NULL
+        st.vs.nf = sh.vs_float_count()
+        st.ps.shader = ps.c if link.runs_ps else ffi.NULL
+        self._linked = True
 
     def __del__(self):
         # the worker may still be drawing into surfaces that go with this device
@@ -935,6 +986,8 @@ class IDirect3DDevice9(Unknown):
         if _recorder is not None:
             _recorder.draw(self, d)
         if self._backend is None:
+            if sh.vs is not None or sh.ps is not None or self._linked:
+                self._link_shaders()
             hr = lib.d3d9emu_draw(self._ctx, d)
         else:
             hr = self._backend.draw(d)
@@ -1087,10 +1140,11 @@ class IDirect3DDevice9(Unknown):
                 dst[:, e.Offset:e.Offset + 4] = packed.view(np.uint8).reshape(VertexCount, 4)
         return D3D_OK
 
-    def process_vertices(self, SrcStartIndex, VertexCount):
+    def process_vertices(self, SrcStartIndex, VertexCount, clip=False):
         """d3d9emu extension: the vertex stage's float results for VertexCount vertices of the
         current streams, as a dict of numpy arrays: position (x, y, z, rhw in screen space),
-        diffuse and specular (rgba floats in [0, 1])."""
+        diffuse and specular (rgba floats in [0, 1]); with clip=True also "clip", the clip-space
+        positions (float64, what clipping and projection start from: a vertex shader's oPos)."""
         self._check_alive()
         limit = self._vertex_limit()
         if self._shaders.vs is not None:
@@ -1098,21 +1152,30 @@ class IDirect3DDevice9(Unknown):
         if SrcStartIndex < 0 or VertexCount < 0 or SrcStartIndex + VertexCount > limit:
             raise invalid_call("ProcessVertices reads vertices %d..%d but the vertex buffers hold %d"
                                % (SrcStartIndex, SrcStartIndex + VertexCount - 1, limit))
-        d = self._desc
+        # a copy of the draw record: this may run inside a draw (d3d9emu.compare's recorder)
+        d = ffi.new("struct d3d9emu_draw *")
+        ffi.memmove(d, self._desc, ffi.sizeof("struct d3d9emu_draw"))
         d.first_vertex = SrcStartIndex
         d.index_size = 0
         d.vertex_limit = limit
         res = np.zeros((VertexCount, 12), np.float32)
+        positions = np.zeros((VertexCount, 4), np.float64)
         if VertexCount:
             if self._backend is None:
+                self._link_shaders(colors=True)
                 hr = lib.d3d9emu_process_vertices(self._ctx, d, VertexCount,
                                                   ffi.cast("struct d3d9emu_processed_vertex *",
-                                                           ffi.from_buffer(res)))
+                                                           ffi.from_buffer(res)),
+                                                  ffi.cast("double *", ffi.from_buffer(positions)) if clip
+                                                  else ffi.NULL)
             else:
-                hr = self._backend.process_vertices(d, VertexCount, res)
+                hr = self._backend.process_vertices(d, VertexCount, res, positions if clip else None)
             if hr != 0:
                 self._raise_draw_error(hr)
-        return {"position": res[:, 0:4], "diffuse": res[:, 4:8], "specular": res[:, 8:12]}
+        out = {"position": res[:, 0:4], "diffuse": res[:, 4:8], "specular": res[:, 8:12]}
+        if clip:
+            out["clip"] = positions
+        return out
 
     # ---------------------------------------------------------------- shaders
     # (the objects, constant files and what a draw reads: d3d9emu/shader/objects.py)
@@ -1121,12 +1184,23 @@ class IDirect3DDevice9(Unknown):
         uint32 array, a ctypes DWORD array or an ID3DXBuffer), validated first; software and
         mixed vertex-processing devices take the software register files."""
         self._check_alive()
-        return create_shader(self, "vs", pFunction, self._shaders.limits)
+        return self._prepare_shader(create_shader(self, "vs", pFunction, self._shaders.limits))
 
     def CreatePixelShader(self, pFunction):
         """-> IDirect3DPixelShader9 from ps_1_1 .. ps_3_0 bytecode, validated first."""
         self._check_alive()
-        return create_shader(self, "ps", pFunction, self._shaders.limits)
+        return self._prepare_shader(create_shader(self, "ps", pFunction, self._shaders.limits))
+
+    def _prepare_shader(self, shader):
+        """On the C device, lower the shader to the VM once (d3d9emu/vm); a program the VM
+        cannot hold (D3DError) is refused at creation."""
+        if self._backend is None:
+            try:
+                shader._hal = HalShader(shader.program, shader.info)
+            except BaseException:
+                shader.Release()
+                raise
+        return shader
 
     def _bind_shader(self, kind, shader, cls):
         # A shader whose count reached 0 is accepted: the device and state blocks hold private
@@ -1226,9 +1300,9 @@ class IDirect3DDevice9(Unknown):
         return self._shaders.get_b("ps", "GetPixelShaderConstantB", StartRegister, BoolCount)
 
     def _check_shader_draw(self, pixel=True):
-        """A draw with a shader bound: the mode must suit the vertex shader, and only the
-        reference device runs shaders so far (the C shader VM joins the HAL later).
-        ``pixel=False``: ProcessVertices, which runs no pixel shader."""
+        """A draw with a shader bound: the mode must suit the vertex shader (and the backend
+        must run shaders: both devices do). ``pixel=False``: ProcessVertices, which runs no
+        pixel shader."""
         sh = self._shaders
         decl = self._decl
         # a declaration with POSITIONT bypasses the vertex shader (Wine wined3d use_vs())
@@ -1236,7 +1310,7 @@ class IDirect3DDevice9(Unknown):
         uses_ps = pixel and sh.ps is not None
         if uses_vs:
             sh.check_draw()
-        if (uses_vs or uses_ps) and not getattr(self._backend, "runs_shaders", False):
+        if (uses_vs or uses_ps) and self._backend is not None and not getattr(self._backend, "runs_shaders", False):
             raise invalid_call("a %s shader is bound, and the %s does not run shaders yet: bind None for "
                                "fixed function" % ("vertex" if uses_vs else "pixel",
                                                    "reference device" if self._backend is not None

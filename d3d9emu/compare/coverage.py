@@ -2,13 +2,21 @@
 
 See the package docstring (d3d9emu.compare) for what it forces and why both devices must give
 identical coverage frames.
+
+A draw run by a vertex shader is positioned by the shader: its coverage form takes each
+device's own clip-space positions (``shader_positions``: the shader run on that device, its
+oPos rounded to float32 on both) as POSITION with identity transforms, and no shader. The two
+devices' coverage frames then differ only where their float32 vertex shader arithmetic
+differed (``affected_primitives``), which d3d9emu.compare counts apart.
 """
 import numpy as np
 
+from .. import device as device_module
 from .._ffi import lib
+from ..d3dx.math import D3DXMatrixIdentity
 from ..ref.fetch import decode, type_size
 from ..ref.pipeline import assemble, vertex_count
-from .scene import Draw, Scene, Text
+from .scene import Draw, Scene, Text, replay
 
 _TRIANGLES = (lib.D3DPT_TRIANGLELIST, lib.D3DPT_TRIANGLESTRIP, lib.D3DPT_TRIANGLEFAN)
 _LINES = (lib.D3DPT_LINELIST, lib.D3DPT_LINESTRIP)
@@ -45,16 +53,90 @@ def assembled(draw):
     return rows[assemble(draw.primitive, draw.count)]
 
 
-def coverage_scene(scene):
-    """The coverage-revealing form of a scene (see the package docstring)."""
+class _ClipRecorder:
+    """A device hook (device.set_recorder) that keeps, for each draw a vertex shader runs, the
+    clip-space positions of the draw's vertex rows."""
+
+    def __init__(self, scene):
+        self.rows = [len(d.vertices) for d in scene.draws if not isinstance(d, Text)]
+        self.positions = []
+
+    def clear(self, *args):
+        pass
+
+    def draw(self, dev, desc):
+        k = len(self.positions)
+        sh = dev._shaders
+        if sh.vs is None or dev._decl.pretransformed:
+            self.positions.append(None)
+            return
+        self.positions.append(dev.process_vertices(0, self.rows[k], clip=True)["clip"])
+
+
+def shader_positions(scene, devtype):
+    """For each draw of the scene (Text left out): the clip-space positions of its vertex rows
+    as the vertex shader gives them on a device of devtype, or None where no vertex shader
+    runs. None for a scene without vertex shaders."""
+    from ..testing import make_device
+    from .scene import ShaderCode
+    if not any(isinstance(a, ShaderCode) and a.kind == "vs" for d in scene.draws for c in d.calls for a in c[1:]):
+        return None
+    dev = make_device(scene.width, scene.height, scene.format, scene.depth, devtype=devtype)
+    rec = _ClipRecorder(scene)
+    previous = device_module.set_recorder(rec)
+    try:
+        replay(dev, scene)
+    finally:
+        device_module.set_recorder(previous)
+    return rec.positions
+
+
+def affected_primitives(scene, a, b):
+    """The coverage ids (1, 2, ...) of the primitives with a corner whose vertex shader position
+    differs between positions a and b (shader_positions of two devices)."""
+    ids, next_id = [], 1
+    k = 0
+    for d in scene.draws:
+        if isinstance(d, Text):
+            continue
+        prims = assembled(d)
+        pa, pb = a[k], b[k]
+        if pa is not None:
+            moved = np.any(pa.view(np.uint64) != pb.view(np.uint64), axis=1)
+            hit = np.nonzero(moved[prims].any(axis=1))[0]
+            ids += (next_id + hit).tolist()
+        next_id += len(prims)
+        k += 1
+    return np.array(ids, np.int64)
+
+
+_SHADER_CALLS = ("SetVertexShader", "SetPixelShader")
+_IDENTITY = D3DXMatrixIdentity(None)
+_TRANSFORMS = (lib.D3DTS_WORLD, lib.D3DTS_VIEW, lib.D3DTS_PROJECTION)
+
+
+def coverage_scene(scene, positions=None, only=None):
+    """The coverage-revealing form of a scene (see the package docstring). positions: the
+    shader_positions of one device (draws a vertex shader runs take them); only: coverage ids
+    to draw (the others are left out), or None for all."""
     draws = []
     next_id = 1
     carried = []
+    transforms = {}                 # the transforms set so far (a shader draw's are identity)
+    k = -1
     for d in scene.draws:
         if isinstance(d, Text):
             carried += d.calls          # text covers nothing; its calls (a Clear) go on
             continue
-        pos, pos_elem = _decode_usage(d, lib.D3DDECLUSAGE_POSITIONT)
+        k += 1
+        for call in d.calls:
+            if call[0] == "SetTransform":
+                transforms[call[1]] = call[2]
+        shader_pos = positions[k] if positions is not None else None
+        if shader_pos is not None:
+            pos, pos_elem = shader_pos.astype(np.float32), None
+        else:
+            pos, pos_elem = _decode_usage(d, lib.D3DDECLUSAGE_POSITIONT)
         if pos is None:
             pos, pos_elem = _decode_usage(d, lib.D3DDECLUSAGE_POSITION)
         psize, _ = _decode_usage(d, lib.D3DDECLUSAGE_PSIZE)
@@ -69,7 +151,14 @@ def coverage_scene(scene):
         ids = next_id + np.arange(m, dtype=np.uint32)
         out["color"] = np.repeat(0x01000000 | (ids & 0xFFFFFF), corners)
         next_id += m
-        usage = pos_elem.Usage
+        if only is not None:
+            keep = np.repeat(np.isin(ids, only), corners)
+            out = out[keep]
+            m = len(out) // corners
+            if m == 0:
+                carried += [c for c in d.calls if c[0] not in _SHADER_CALLS]
+                continue
+        usage = pos_elem.Usage if pos_elem is not None else lib.D3DDECLUSAGE_POSITION
         elements = [(0, 0, lib.D3DDECLTYPE_FLOAT4, 0, usage, 0)]
         offset = 16
         if psize is not None:
@@ -78,9 +167,13 @@ def coverage_scene(scene):
         elements.append((0, offset, lib.D3DDECLTYPE_D3DCOLOR, 0, lib.D3DDECLUSAGE_COLOR, 0))
         kind = (lib.D3DPT_TRIANGLELIST if d.primitive in _TRIANGLES else
                 lib.D3DPT_LINELIST if d.primitive in _LINES else lib.D3DPT_POINTLIST)
-        # A Clear between draws (captured programs) clears the coverage too, to 0.
-        calls = [c if c[0] != "Clear" else c[:4] + (0,) + c[5:] for c in carried + d.calls]
+        # A Clear between draws (captured programs) clears the coverage too, to 0. No shader
+        # is bound: a shader draw's positions are its clip positions, under identity transforms.
+        calls = [c if c[0] != "Clear" else c[:4] + (0,) + c[5:] for c in carried + d.calls
+                 if c[0] not in _SHADER_CALLS]
         carried = []
+        calls += [("SetTransform", t, _IDENTITY if shader_pos is not None else transforms.get(t, _IDENTITY))
+                  for t in _TRANSFORMS]
         calls += [("SetRenderState", s, v) for s, v in COVERAGE_STATES]
         draws.append(Draw(kind, m, out, elements=elements, calls=calls))
     return Scene(scene.name + "/coverage", draws, scene.width, scene.height, lib.D3DFMT_A8R8G8B8,

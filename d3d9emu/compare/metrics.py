@@ -5,7 +5,7 @@ import os
 import numpy as np
 
 from .._ffi import lib
-from .coverage import coverage_maps, coverage_scene
+from .coverage import affected_primitives, coverage_maps, coverage_scene, shader_positions
 from .scene import MAX_DIFFERING, render
 
 COUNTERS = ("draws", "vertices", "triangles", "triangles_clipped", "triangles_rasterized", "fragments")
@@ -17,7 +17,7 @@ class Comparison:
         self.name = name
 
     def as_dict(self):
-        keys = ["name", "coverage_mismatches", "covered_pixels", "max_error", "mean_error",
+        keys = ["name", "coverage_mismatches", "coverage_vs_ulp", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
                 "hal_seconds", "ref_seconds", "counter_mismatches"]
         return {k: getattr(self, k, None) for k in keys}
@@ -83,12 +83,25 @@ def compare_scene(scene, generic=False, images=False):
     for k, v in m.items():
         setattr(c, k, v)
     c.depth_max_lsb = depth_lsb_difference(hal.depth, ref.depth, scene.depth)
-    cov = coverage_scene(scene)
-    hal_cov = render(cov, lib.D3DDEVTYPE_HAL, generic)
-    ref_cov = render(cov, lib.D3DDEVTYPE_REF)
+    # vertex shader draws: each device's coverage from its own shader positions; mismatches
+    # where a primitive with a vertex the two devices' float32 shader arithmetic put apart
+    # covers a pixel (on either device) are counted apart, as coverage_vs_ulp
+    hal_pos, ref_pos = shader_positions(scene, lib.D3DDEVTYPE_HAL), shader_positions(scene, lib.D3DDEVTYPE_REF)
+    hal_cov = render(coverage_scene(scene, hal_pos), lib.D3DDEVTYPE_HAL, generic)
+    ref_cov = render(coverage_scene(scene, ref_pos), lib.D3DDEVTYPE_REF)
     hal_ids, hal_counts = coverage_maps(hal_cov.rgba)
     ref_ids, ref_counts = coverage_maps(ref_cov.rgba)
     mismatch = (hal_ids != ref_ids) | (hal_counts != ref_counts)
+    moved = affected_primitives(scene, hal_pos, ref_pos) if hal_pos is not None else np.zeros(0, np.int64)
+    c.moved_primitives = len(moved)
+    by_vs = np.zeros_like(mismatch)
+    if len(moved) and mismatch.any():
+        for devtype, pos in ((lib.D3DDEVTYPE_HAL, hal_pos), (lib.D3DDEVTYPE_REF, ref_pos)):
+            _, counts = coverage_maps(render(coverage_scene(scene, pos, only=moved), devtype, generic).rgba)
+            by_vs |= counts > 0
+    by_vs &= mismatch
+    c.coverage_vs_ulp = int(by_vs.sum())
+    mismatch &= ~by_vs
     c.coverage_mismatches = int(mismatch.sum())
     # Both devices count the same things: primitives assembled, clipped, rasterized, fragments.
     c.counter_mismatches = {k: (hal.stats[k], ref.stats[k]) for k in COUNTERS if hal.stats[k] != ref.stats[k]}

@@ -65,7 +65,7 @@ class RefBackend:
                 setattr(shared, name, getattr(shared, name) + value - before[name])
         return hr
 
-    def process_vertices(self, desc, count, out):
+    def process_vertices(self, desc, count, out, clip=None):
         """Vertex stage results of ``count`` vertices into out ((count, 12) float32: screen
         x, y, z, rhw, diffuse rgba, specular rgba), as d3d9emu_process_vertices does."""
-        return pipeline.process_vertices(self.device, desc, count, out)
+        return pipeline.process_vertices(self.device, desc, count, out, clip)

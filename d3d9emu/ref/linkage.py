@@ -2,7 +2,10 @@
 or pixel shader is bound, and how each end reads it.
 
 The vertex stage — a vertex shader, fixed-function vertex processing, or pre-transformed
-vertices — *produces* a set of outputs named by semantic, {(usage, usage index): (n, 4)}:
+vertices — *produces* a set of outputs named by semantic, {(usage, usage index): (n, 4)}. A
+vertex shader's outputs are rounded to float32 first: the registers between D3D9's stages are
+float32 (and the C device's VM computes in float32, so both devices snap the same positions
+whenever their VS arithmetic agrees to the bit):
 
 - **vs_1_1 .. vs_2_x**: oPos (POSITION0), oD0 / oD1 (COLOR0 / COLOR1, saturated, R11 and the
   stage boundary of docs/shader-arithmetic.md), oT0..oT7 (TEXCOORD0..7), oFog (FOG0), oPts
@@ -69,7 +72,12 @@ def run_vertex_shader(state, desc, first, n, bindings):
         inputs[(R.D3DSPR_INPUT, d.dst.index)] = (fetch_element(desc, k, first, n) if k is not None
                                                  else np.zeros((n, 4), np.float32))
     res = execute(prog, bindings.vs_constants(), inputs, n)
-    out, written = res.outputs, res.written
+    written = res.written
+    # D3D9's registers between the stages are float32: every output is rounded to float32 at
+    # the stage boundary (so the clip position, and with it the snapped screen position, is
+    # the float32 one a driver hands the rasterizer; the C device's VM computes in float32)
+    with np.errstate(over="ignore"):
+        out = {k: np.asarray(val, np.float64).astype(np.float32).astype(np.float64) for k, val in res.outputs.items()}
 
     def reg(key, init):
         val = out.get(key)

@@ -288,10 +288,11 @@ def draw(device, desc, stats=None):
     return lib.D3D_OK
 
 
-def process_vertices(device, desc, count, out):
+def process_vertices(device, desc, count, out, clip=None):
     """ProcessVertices: screen x, y, z, rhw and the diffuse and specular colours of vertices
-    first_vertex .. first_vertex + count - 1, into out (count, 12) float32. A transformed
-    vertex is projected even when it lies outside the clip volume (w == 0 gives inf / NaN)."""
+    first_vertex .. first_vertex + count - 1, into out (count, 12) float32, and with clip
+    ((count, 4) float64) their clip-space positions. A transformed vertex is projected even
+    when it lies outside the clip volume (w == 0 gives inf / NaN)."""
     err = device._err
     err.index_position = -1
     err.vertex = -1
@@ -316,4 +317,6 @@ def process_vertices(device, desc, count, out):
         out[:, 3] = verts.rhw
         out[:, 4:8] = diffuse
         out[:, 8:12] = specular
+    if clip is not None:
+        clip[:] = verts.clip
     return lib.D3D_OK

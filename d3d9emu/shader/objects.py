@@ -146,6 +146,8 @@ class _Shader(Unknown):
 
     def _destroy(self):
         if not self._device.released:
+            # a queued or deferred draw of the C device may still run this shader's program
+            self._device._finish_draws()
             self._device.Release()
 
     def _revive(self):

@@ -6,15 +6,13 @@ import os
 import numpy as np
 import pytest
 
-from d3d9emu import (D3D_OK, D3DDEVTYPE_REF, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DDECL_END, D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_FLOAT3,
+from d3d9emu import (D3D_OK, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DDECL_END, D3DDECLTYPE_D3DCOLOR, D3DDECLTYPE_FLOAT3,
                      D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_COLOR, D3DDECLUSAGE_POSITION, D3DERR_INVALIDCALL,
                      D3DPT_TRIANGLESTRIP, D3DVERTEXELEMENT9, D3DXERR_INVALIDDATA, D3DXFX_LARGEADDRESSAWARE,
                      D3DXMATRIX, D3DXSHADER_ENABLE_BACKWARDS_COMPATIBILITY, E_FAIL, D3DError, D3DXCompileShader,
                      D3DXCreateEffect, D3DXCreateEffectFromFile)
-from d3d9emu.testing import frame, hal_runs_shaders
-from d3d9emu.testing.plugin import SHADERS_REF_ONLY
+from d3d9emu.testing import frame
 
-SHADERS_ON_HAL = hal_runs_shaders()
 FX = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "samples", "fx")
 VS = "float4 main(float4 p : POSITION) : POSITION { %s }"
 
@@ -68,7 +66,7 @@ def test_over_budget_and_unknown_targets():
     D3DXCompileShader(src, len(src), None, None, "main", "vs_2_0", D3DXSHADER_ENABLE_BACKWARDS_COMPATIBILITY)
 
 
-def test_effect_source_errors(device, devtype):
+def test_effect_source_errors(device):
     for src, expected in (
             (b"technique T { pass P { VertexShader = compile vs_2_0 Missing(); } }",
              "error X3501: 'Missing': entrypoint not found"),
@@ -83,8 +81,7 @@ def test_effect_source_errors(device, devtype):
     with pytest.raises(D3DError) as info:
         D3DXCreateEffectFromFile(device, os.path.join(FX, "no_such_file.fx"), None, None, 0, None)
     assert info.value.hr == D3DXERR_INVALIDDATA
-    if devtype == D3DDEVTYPE_REF or SHADERS_ON_HAL:        # (the C device draws shaders once its VM is in)
-        assert draws_correctly(device)
+    assert draws_correctly(device)
 
 
 # ---------------------------------------------------------------- the effect API, then a draw
@@ -120,7 +117,6 @@ def invalid(call, *args):
     return str(info.value)
 
 
-@pytest.mark.ref_only(SHADERS_REF_ONLY)
 def test_effect_misuse_is_refused_and_the_device_still_draws(device):
     fx, _ = D3DXCreateEffectFromFile(device, os.path.join(FX, "pointlight.fx"), None, None, 0, None)
     other, _ = D3DXCreateEffectFromFile(device, os.path.join(FX, "pointlight.fx"), None, None, 0, None)

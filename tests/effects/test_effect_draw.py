@@ -12,9 +12,7 @@ from d3d9emu import (D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DCULL_NONE, D3DFILL_SO
                      D3DFVF_DIFFUSE, D3DFVF_NORMAL, D3DFVF_XYZ, D3DFVF_XYZRHW, D3DPT_TRIANGLELIST,
                      D3DRS_CULLMODE, D3DRS_FILLMODE, D3DRS_LIGHTING, D3DXCreateEffectFromFile, D3DXMATRIX)
 from d3d9emu.testing import frame
-from d3d9emu.testing.plugin import SHADERS_REF_ONLY
 
-pytestmark = pytest.mark.ref_only(SHADERS_REF_ONLY)
 
 FX = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "samples", "fx")
 W, H = 40, 32

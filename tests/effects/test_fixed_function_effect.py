@@ -21,14 +21,12 @@ import sys
 import numpy as np
 import pytest
 
-from d3d9emu.testing.plugin import SHADERS_REF_ONLY
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "golden"))
 from golden import load_sample, render_sample  # noqa: E402
 
 
-@pytest.mark.ref_only(SHADERS_REF_ONLY)
 def test_fixed_function_equation_as_an_effect_draws_the_fixed_function_frame(devtype, tmp_path, monkeypatch):
     shutil.copy(os.path.join(HERE, "fx", "fixedpointlight.fx"), tmp_path / "pointlight.fx")
     demo = load_sample("point_light_demo")

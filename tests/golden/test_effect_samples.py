@@ -13,13 +13,11 @@ import pytest
 
 from d3d9emu import DIK_G, D3DXCreateTeapot, D3DXCreateCylinder, D3DXCreateSphere, dinput
 from d3d9emu.testing import make_device
-from d3d9emu.testing.plugin import SHADERS_REF_ONLY
 
 sys.path.insert(0, os.path.dirname(__file__))
 from demo_truth import (Camera, Mesh, cast, directional, grid_mesh, mesh_arrays, normalize,  # noqa: E402
                         per_pixel_pixels, per_vertex_pixels, point_light, to8)
 
-pytestmark = pytest.mark.ref_only(SHADERS_REF_ONLY)
 
 _FRAMES = {}
 

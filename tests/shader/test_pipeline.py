@@ -13,10 +13,8 @@ from d3d9emu import (D3DBLEND_ONE, D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DCMP_GRE
                      D3DRS_ALPHAFUNC, D3DRS_ALPHAREF, D3DRS_ALPHATESTENABLE, D3DRS_CULLMODE, D3DRS_LIGHTING,
                      D3DRS_SHADEMODE, D3DRS_ZFUNC, D3DSHADE_FLAT, D3DError, D3DSBT_ALL)
 from d3d9emu.testing import frame
-from d3d9emu.testing.plugin import SHADERS_REF_ONLY
 from shader_helpers import asm, decl, pixel, rgb
 
-pytestmark = pytest.mark.ref_only(SHADERS_REF_ONLY)
 
 COLORED = np.dtype([("p", "<f4", 3), ("c", "<u4")])
 

@@ -2,9 +2,9 @@
 
 Each test rebuilds one of Wine's dlls/d3d9/tests/visual.c tests from its facts - the vertices,
 the constants, the shader (written here in assembler; the same instructions) and the colours
-recorded on Windows - on a 640x480 device, reading the same pixels. The reference device runs
-them now (the C device's shader VM joins later: the ``ref_only`` marks go then). Where Windows
-drivers disagreed, Wine's test accepts several answers and so does the check here.
+recorded on Windows - on a 640x480 device, reading the same pixels, on both devices (the C
+device's shader VM and the reference device). Where Windows drivers disagreed, Wine's test
+accepts several answers and so does the check here.
 """
 import numpy as np
 import pytest
@@ -15,10 +15,7 @@ from d3d9emu import (D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DCULL_NONE, D3DDECLTYP
                      D3DDECLUSAGE_FOG, D3DDECLUSAGE_NORMAL, D3DDECLUSAGE_POSITION, D3DDECLUSAGE_POSITIONT,
                      D3DDECLUSAGE_TANGENT, D3DDECLUSAGE_TEXCOORD, D3DFVF_TEX1, D3DFVF_XYZ, D3DPT_TRIANGLELIST,
                      D3DPT_TRIANGLESTRIP, D3DRS_CULLMODE, D3DRS_LIGHTING, D3DRS_ZENABLE, D3DZB_FALSE)
-from d3d9emu.testing.plugin import SHADERS_REF_ONLY
 from shader_helpers import asm, color_match, decl, pixel, probe, wine_device
-
-pytestmark = pytest.mark.ref_only(SHADERS_REF_ONLY)
 
 D3DFVF_TEXCOORDSIZE1_0 = 3 << 16       # D3DFVF_TEXCOORDSIZE1(0)
 D3DFVF_TEXCOORDSIZE4_0 = 2 << 16       # D3DFVF_TEXCOORDSIZE4(0)

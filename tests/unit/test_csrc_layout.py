@@ -4,8 +4,9 @@ import os
 import re
 
 CSRC = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "csrc")
-STAGES = ["fetch.c", "vertex.c", "light.c", "clip.c", "setup.c", "fragment.c", "fragment_avx512.c", "lines.c"]
-STAGE_HEADERS = {"internal.h", "pixel.h", "d3d9emu.h", "d3d9types.h"}
+STAGES = ["fetch.c", "vertex.c", "light.c", "clip.c", "setup.c", "fragment.c", "fragment_avx512.c", "lines.c",
+          "vertex_shader.c", "pixel_shader.c"]
+STAGE_HEADERS = {"internal.h", "pixel.h", "d3d9emu.h", "d3d9types.h", "shader_vm.h", "shader_vm_internal.h"}
 
 
 def includes(name):

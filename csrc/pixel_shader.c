@@ -1,0 +1,280 @@
+/* pixel_shader.c - the pixel shader stage.
+ *
+ * Consumes: row spans of set-up triangles (setup.c calls span_shader, chosen by choose_span
+ * when a pixel shader runs) and single fragments of lines and points (fragment_single).
+ * Produces: pixels, through the formulas of pixel.h (depth, alpha test, blend, write).
+ * The depth test runs first (early depth) unless the shader writes oDepth; the fragments that
+ * pass are gathered into full blocks of 16 - across rows, triangles and primitives - with the
+ * pixel shader's inputs interpolated straight into the lanes of the VM's input registers (only
+ * what the shader reads, with the span code's arithmetic, so a varying comes out as the
+ * fixed-function spans would give it). A full block runs the program (shader_vm_exec.h), then
+ * each lane that was not killed (texkill) takes the late depth test (oDepth), the alpha test,
+ * the depth write, blending and the write. Gathering across primitives keeps primitive order
+ * per pixel: a fragment whose pixel is already waiting in the block first runs the block
+ * (ps_block holds distinct pixels), so every fragment tests and writes the target as the ones
+ * before it left it - the frames of drawing fragment by fragment. Each walk over a draw's
+ * primitives ends with shader_flush (raster_end).
+ */
+#include "pixel.h"
+
+#define LANES D3D9EMU_VM_LANES
+
+static inline float flush_denormal(float x)      /* R1, as vertex_shader.c */
+{
+    uint32_t b;
+    memcpy(&b, &x, 4);
+    b &= 0x80000000u | (0u - (uint32_t)((b & 0x7f800000u) != 0));
+    memcpy(&x, &b, 4);
+    return x;
+}
+
+static inline void block_clear(struct ps_block *b)
+{
+    b->n = 0;
+    memset(b->y, 0xff, sizeof(b->y));      /* -1: no pixel */
+}
+
+/* A thread binds to a draw: the prologue's values into its register files. */
+void shader_bind(struct raster *r)
+{
+    const struct draw_state *d = r->d;
+    const struct stage_draw *st[2] = {d->vs_on ? &d->vs : NULL, d->ps_on ? &d->ps : NULL};
+    float *files[2] = {r->vsregs, r->psregs};
+    for (int s = 0; s < 2; s++) {
+        if (!st[s]) continue;
+        for (uint32_t k = 0; k < st[s]->npro; k++) {
+            float *dst = files[s] + (size_t)st[s]->pro_reg[k] * LANES;
+            const float v = st[s]->pro_val[k];
+            for (int l = 0; l < LANES; l++) dst[l] = v;
+        }
+    }
+    block_clear(&r->blk);
+}
+
+/* Run the block and write its fragments. */
+void shader_flush(struct raster *r)
+{
+    struct ps_block *b = &r->blk;
+    const int n = b->n;
+    if (!n) return;
+    const struct draw_state *d = r->d;
+    const struct frag_state *fs = &d->fs;
+    const struct d3d9emu_target *tg = &d->target;
+    const struct d3d9emu_link *L = &d->link;
+    float *regs = r->psregs;
+    uint32_t killed = 0, saved = vm_fp_enter();
+    d->ps.exec(d->ps.vm, &d->ps.u, regs, d->ps.vm->body, (1u << n) - 1, &killed);
+    vm_fp_leave(saved);
+    r->stats.shaded_fragments += (uint64_t)n;
+    r->stats.shader_blocks++;
+    static const float zero[LANES];
+    const float *c[4];
+    for (int j = 0; j < 4; j++) c[j] = L->color[j] >= 0 ? regs + (size_t)L->color[j] * LANES : zero;
+    const float *oz = L->depth >= 0 ? regs + (size_t)L->depth * LANES : NULL;
+    for (int l = 0; l < n; l++) {
+        if ((killed >> l) & 1) continue;        /* texkill: nothing written, depth neither (R24) */
+        const int x = b->x[l], y = b->y[l];
+        uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
+        uint32_t zq = b->zq[l];
+        float zf = b->zf[l];
+        if (oz && fs->ztest) {
+            /* the depth test after the shader, on oDepth */
+            int pass;
+            if (fs->dclass == DEPTH_32F) {
+                zf = (float)sat_d((double)oz[l]);
+                pass = compare_f(fs->zfunc, zf, ((float *)drow)[x]);
+            } else {
+                zq = quantize_depth((double)oz[l], fs->zscale);
+                uint32_t stored = fs->dclass == DEPTH_16 ? ((uint16_t *)drow)[x]
+                                : fs->dclass == DEPTH_24 ? ((uint32_t *)drow)[x] >> 8
+                                                         : ((uint32_t *)drow)[x];
+                pass = compare(fs->zfunc, zq, stored);
+            }
+            if (!pass) continue;
+        }
+        float px[4] = {c[0][l], c[1][l], c[2][l], c[3][l]};
+        if (fs->alphatest && !alpha_passes(fs, px[3])) continue;
+        if (fs->zwrite) {
+            if (fs->dclass == DEPTH_16) ((uint16_t *)drow)[x] = (uint16_t)zq;
+            else if (fs->dclass == DEPTH_24) ((uint32_t *)drow)[x] = (zq << 8) | (((uint32_t *)drow)[x] & 0xffu);
+            else if (fs->dclass == DEPTH_32) ((uint32_t *)drow)[x] = zq;
+            else ((float *)drow)[x] = zf;
+        }
+        uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + x;
+        *cp = output_pixel(fs, fs->blend, px, *cp);
+    }
+    block_clear(b);
+}
+
+/* Whether a fragment waiting in the block lies on row y between xl and xr. */
+static inline int waiting(const struct ps_block *b, int y, int xl, int xr)
+{
+    int hit = 0;
+    for (int l = 0; l < LANES; l++) hit |= (b->y[l] == y) & (b->x[l] >= xl) & (b->x[l] <= xr);
+    return hit;
+}
+
+/* The inputs of lane l from the final varyings var (lines and points). */
+static void fill_lane(struct raster *r, int l, int x, int y, float face, const float *var)
+{
+    const struct d3d9emu_link *L = &r->d->link;
+    float *regs = r->psregs;
+    for (uint32_t k = 0; k < L->npin; k++) {
+        const struct d3d9emu_psrc *p = &L->pin[k];
+        float v;
+        switch (p->kind) {
+        case D3D9EMU_PIN_VARYING: v = p->sat ? sat(var[p->index]) : var[p->index]; break;
+        case D3D9EMU_PIN_POS_X: v = (float)x; break;
+        case D3D9EMU_PIN_POS_Y: v = (float)y; break;
+        case D3D9EMU_PIN_FACE: v = face; break;
+        default: v = p->value; break;
+        }
+        regs[(size_t)p->reg * LANES + l] = flush_denormal(v);
+    }
+}
+
+void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
+{
+    const struct draw_state *d = r->d;
+    const struct frag_state *fs = &d->fs;
+    const struct d3d9emu_target *tg = &d->target;
+    const struct d3d9emu_link *L = &d->link;
+    struct ps_block *b = &r->blk;
+    const int early = fs->ztest && L->depth < 0, dclass = fs->dclass, zfunc = fs->zfunc;
+    const int persp = t->persp;
+    const uint64_t flat = fs->flat ? d->flat_mask : 0;
+    uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
+    const double scale = fs->zscale;
+    float *regs = r->psregs;
+    struct row row;
+    if (b->n && waiting(b, y, xl, xr)) shader_flush(r);
+    row_setup(t, xl, d->nv, &row);
+    r->stats.generic_spans++;
+    r->stats.fragments += (uint64_t)(xr - xl + 1);
+    for (int xc = xl; xc <= xr; xc += BATCH) {
+        const int n = xr - xc + 1 < BATCH ? xr - xc + 1 : BATCH;
+        const int off = xc - xl + row.i0;        /* walk index of the batch's first pixel */
+        uint32_t zq[BATCH];
+        float zf[BATCH];
+        uint8_t idx[BATCH];
+        int m = 0;
+        if (early) {
+            if (dclass == DEPTH_32F) {
+                const float *dp = (const float *)drow + xc;
+                for (int i = 0; i < n; i++) {
+                    zf[i] = (float)sat_d(row.zrow + row.dzdx * (double)(off + i));
+                    idx[m] = (uint8_t)i;
+                    m += compare_f(zfunc, zf[i], dp[i]);
+                }
+            } else {
+                for (int i = 0; i < n; i++) zq[i] = depth_at(&row, off + i, scale);
+                if (dclass == DEPTH_16) {
+                    const uint16_t *dp = (const uint16_t *)drow + xc;
+                    for (int i = 0; i < n; i++) {
+                        idx[m] = (uint8_t)i;
+                        m += compare(zfunc, zq[i], dp[i]);
+                    }
+                } else {
+                    const uint32_t *dp = (const uint32_t *)drow + xc;
+                    const int shift = dclass == DEPTH_24 ? 8 : 0;
+                    for (int i = 0; i < n; i++) {
+                        idx[m] = (uint8_t)i;
+                        m += compare(zfunc, zq[i], dp[i] >> shift);
+                    }
+                }
+            }
+        } else {
+            /* no depth test, or after the shader on oDepth (shader_flush) */
+            for (int i = 0; i < n; i++) {
+                idx[i] = (uint8_t)i;
+                zq[i] = 0;
+                zf[i] = 0.0f;
+            }
+            m = n;
+        }
+        /* the fragments that passed, into the block's lanes */
+        for (int p0 = 0; p0 < m;) {
+            const int base = b->n, k = m - p0 < LANES - base ? m - p0 : LANES - base;
+            float w[LANES], fi[LANES];
+            for (int p = 0; p < k; p++) {
+                const int i = idx[p0 + p];
+                fi[p] = (float)(off + i);
+                w[p] = persp ? 1.0f / (row.iw + row.diw * fi[p]) : 1.0f;
+                b->x[base + p] = xc + i;
+                b->y[base + p] = y;
+                b->zq[base + p] = zq[i];
+                b->zf[base + p] = zf[i];
+            }
+            for (uint32_t q = 0; q < L->npin; q++) {
+                const struct d3d9emu_psrc *pin = &L->pin[q];
+                float *dst = regs + (size_t)pin->reg * LANES + base;
+                switch (pin->kind) {
+                case D3D9EMU_PIN_VARYING: {
+                    const int j = pin->index;
+                    if ((flat >> j) & 1) {
+                        for (int p = 0; p < k; p++) dst[p] = t->flat[j];
+                    } else if (persp) {
+                        for (int p = 0; p < k; p++) dst[p] = (row.v[j] + row.dv[j] * fi[p]) * w[p];
+                    } else {
+                        for (int p = 0; p < k; p++) dst[p] = madd(row.dv[j], fi[p], row.v[j]);
+                    }
+                    if (pin->sat)
+                        for (int p = 0; p < k; p++) dst[p] = sat(dst[p]);
+                    for (int p = 0; p < k; p++) dst[p] = flush_denormal(dst[p]);
+                    break;
+                }
+                case D3D9EMU_PIN_POS_X:
+                    for (int p = 0; p < k; p++) dst[p] = (float)b->x[base + p];
+                    break;
+                case D3D9EMU_PIN_POS_Y:
+                    for (int p = 0; p < k; p++) dst[p] = (float)y;
+                    break;
+                case D3D9EMU_PIN_FACE:
+                    for (int p = 0; p < k; p++) dst[p] = t->face;
+                    break;
+                default:
+                    for (int p = 0; p < k; p++) dst[p] = flush_denormal(pin->value);
+                    break;
+                }
+            }
+            b->n = base + k;
+            p0 += k;
+            if (b->n == LANES) shader_flush(r);
+        }
+    }
+}
+
+/* One fragment of a line or point with its final varyings (fragment_single has checked the
+ * raster rectangle and the row). */
+void shader_fragment(struct raster *r, int x, int y, double z, const float *var)
+{
+    const struct draw_state *d = r->d;
+    const struct frag_state *fs = &d->fs;
+    const struct d3d9emu_target *tg = &d->target;
+    struct ps_block *b = &r->blk;
+    if (b->n && waiting(b, y, x, x)) shader_flush(r);
+    uint32_t zq = 0;
+    float zf = 0.0f;
+    if (fs->ztest && d->link.depth < 0) {
+        uint8_t *drow = tg->depth + (size_t)y * tg->depth_pitch;
+        int pass;
+        if (fs->dclass == DEPTH_32F) {
+            zf = (float)sat_d(z);
+            pass = compare_f(fs->zfunc, zf, ((float *)drow)[x]);
+        } else {
+            zq = quantize_depth(z, fs->zscale);
+            uint32_t stored = fs->dclass == DEPTH_16 ? ((uint16_t *)drow)[x]
+                            : fs->dclass == DEPTH_24 ? ((uint32_t *)drow)[x] >> 8
+                                                     : ((uint32_t *)drow)[x];
+            pass = compare(fs->zfunc, zq, stored);
+        }
+        if (!pass) return;
+    }
+    const int l = b->n;
+    b->x[l] = x;
+    b->y[l] = y;
+    b->zq[l] = zq;
+    b->zf[l] = zf;
+    fill_lane(r, l, x, y, 1.0f, var);          /* vFace is +1 for lines and points */
+    if (++b->n == LANES) shader_flush(r);
+}
