@@ -7,6 +7,7 @@ median of those ratios, with its quartiles, is the comparison.
 
     python bench/ab.py point_light --a /tmp/old --b . --threads 2
     python bench/ab.py point_light --b . --threads-a 1 --threads-b 2      # the 2-thread speed-up
+    python bench/ab.py point_light --scene-b point_light_vs               # two scenes of one tree
 
 Each tree must be built (`python setup.py build_ext --inplace` in it).
 """
@@ -38,6 +39,9 @@ def main():
     p.add_argument("--threads", type=int, default=None, help="thread count for both")
     p.add_argument("--threads-a", type=int, default=1)
     p.add_argument("--threads-b", type=int, default=1)
+    p.add_argument("--scene-b", default=None,
+                   help="the scene B renders (default: the same as A), e.g. a shader view against the "
+                        "fixed-function frame")
     p.add_argument("--pairs", type=int, default=40)
     p.add_argument("--batch", type=int, default=15, help="frames per turn")
     p.add_argument("--child", nargs=4, help=argparse.SUPPRESS)
@@ -49,10 +53,11 @@ def main():
     ta = tb = args.threads
     if ta is None:
         ta, tb = args.threads_a, args.threads_b
-    procs = [subprocess.Popen([sys.executable, __file__, args.scene, "--child", os.path.abspath(tree),
-                               args.scene, str(th), str(args.batch)],
+    scene_b = args.scene_b or args.scene
+    procs = [subprocess.Popen([sys.executable, __file__, scene, "--child", os.path.abspath(tree),
+                               scene, str(th), str(args.batch)],
                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
-             for tree, th in ((args.a, ta), (args.b, tb))]
+             for tree, th, scene in ((args.a, ta, args.scene), (args.b, tb, scene_b))]
 
     def turn(proc):
         proc.stdin.write("go\n")
@@ -63,8 +68,8 @@ def main():
         proc.stdin.close()
         proc.wait()
     print("%s  A %s (%d threads) %.3f ms  B %s (%d threads) %.3f ms  B/A %.3f (quartiles %.3f %.3f)  "
-          "A/B %.3f" % (args.scene, args.a, ta, statistics.median(a), args.b, tb, statistics.median(b),
-                        med, q1, q3, 1.0 / med))
+          "A/B %.3f" % (args.scene if scene_b == args.scene else "%s vs %s" % (args.scene, scene_b),
+                        args.a, ta, statistics.median(a), args.b, tb, statistics.median(b), med, q1, q3, 1.0 / med))
 
 
 if __name__ == "__main__":

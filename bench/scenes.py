@@ -105,9 +105,35 @@ def scene_fill(repeats):
             "mpix_per_s": round(pixels / t / 1e6, 1)}
 
 
-def build_point_light_scene(dev, shade=None):
+# The shaders of point_light_vs / point_light_ps (bench/vm_shaders.py has their sources).
+PASS_PS_2_0 = "ps_2_0\ndcl v0\nmov oC0, v0\n"
+# posW and normalW for PhongPS: oT0 the world normal (world inverse transpose, c0-c2), oT1 the
+# world position (c4-c6), oPos by WVP (c8-c11)
+PHONG_VS_2_0 = """vs_2_0
+dcl_position v0
+dcl_normal v1
+m4x4 oPos, v0, c8
+m3x3 oT0.xyz, v1, c0
+m4x3 oT1.xyz, v0, c4
+"""
+
+
+def _assembled(src):
+    return D3DXAssembleShader(src, len(src), None, None, 0)[0]
+
+
+def _columns(m, rows):
+    """The first ``rows`` columns of a row-vector matrix as float4 constants (mul(v, M))."""
+    return np.ascontiguousarray(np.array(m.numpy(), np.float32).T[:rows]).ravel()
+
+
+def build_point_light_scene(dev, shade=None, shader=None):
     """The issue's point-light scene: a 100x100-vertex grid over 100x100 units, 10 cylinders
-    and 10 spheres in two rows, one point light at (0, 10, 0); 800x600."""
+    and 10 spheres in two rows, one point light at (0, 10, 0); 800x600. shader: None (fixed
+    function), "vs" (the lecture's PointLightVS as vs_2_0 bytecode, lighting per vertex with
+    the same light and materials, and a pass-through ps_2_0) or "ps" (the lecture's PhongPS as
+    ps_2_0, a directional light per pixel, fed the world position and normal by a small
+    vs_2_0)."""
     n = 100
     span = 100.0
     xs = np.linspace(-span / 2, span / 2, n, dtype=np.float32)
@@ -160,6 +186,9 @@ def build_point_light_scene(dev, shade=None):
     cyl_worlds = [rot * D3DXMatrixTranslation(None, x, 3, z) for x in (-10, 10) for z in range(-20, 21, 10)]
     sph_worlds = [D3DXMatrixTranslation(None, x, 7, z) for x in (-10, 10) for z in range(-20, 21, 10)]
     ident = D3DXMatrixIdentity(None)
+    if shader is not None:
+        return _shader_draw(dev, shader, vb, ib, decl, n, len(idx) // 3, cyl, sph, cyl_worlds, sph_worlds,
+                            view * proj, (grid_m, cyl_m, sph_m))
 
     def draw():
         dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFFFFFFFF, 1.0, 0)
@@ -182,9 +211,65 @@ def build_point_light_scene(dev, shade=None):
     return draw
 
 
-def scene_point_light(repeats, shade=None, name="point_light"):
+def _shader_draw(dev, shader, vb, ib, decl, n, tris, cyl, sph, cyl_worlds, sph_worlds, view_proj, mtrls):
+    """The draw function of build_point_light_scene's shader views."""
+    from vm_shaders import PHONG_PS_2_0, POINT_LIGHT_VS_2_0
+    eye = (0.0, 40.0, -40.0, 1.0)
+    if shader == "vs":
+        vs = dev.CreateVertexShader(_assembled(POINT_LIGHT_VS_2_0))
+        ps = dev.CreatePixelShader(_assembled(PASS_PS_2_0))
+        # the fixed-function light's values: position, ambient 0.4, diffuse 1, specular 0.6,
+        # attenuation (0, 0.1, 0)
+        dev.SetVertexShaderConstantF(12, [0, 10, 0, 1] + list(eye), 2)
+        dev.SetVertexShaderConstantF(21, [0, 0.1, 0, 0], 1)
+    else:
+        vs = dev.CreateVertexShader(_assembled(PHONG_VS_2_0))
+        ps = dev.CreatePixelShader(_assembled(PHONG_PS_2_0))
+        light = np.array([0.0, 1.0, -1.0], np.float32) / np.sqrt(np.float32(2.0))
+        dev.SetPixelShaderConstantF(0, list(eye) + list(light) + [0], 2)
+    light_cols = ((0.4, 0.4, 0.4, 1), (1, 1, 1, 1), (0.6, 0.6, 0.6, 1))    # ambient, diffuse, specular
+
+    def material(m):
+        a, d, s = ([c.r, c.g, c.b, c.a] for c in (m.Ambient, m.Diffuse, m.Specular))
+        if shader == "vs":     # c14-c19: ambient, diffuse, specular of material and light; c20.x power
+            dev.SetVertexShaderConstantF(14, a + list(light_cols[0]) + d + list(light_cols[1]) + s +
+                                         list(light_cols[2]) + [m.Power, 0, 0, 0], 7)
+        else:                  # c2-c7: diffuse, ambient, specular of material and light; c8 (power, 0)
+            dev.SetPixelShaderConstantF(2, d + list(light_cols[1]) + a + list(light_cols[0]) + s +
+                                        list(light_cols[2]) + [m.Power, 0, 0, 0], 7)
+
+    def world(w):
+        inv = D3DXMatrixInverse(None, None, w)
+        dev.SetVertexShaderConstantF(0, np.ascontiguousarray(np.array(inv.numpy(), np.float32)[:3]).ravel(), 3)
+        dev.SetVertexShaderConstantF(4, _columns(w, 3), 3)
+        dev.SetVertexShaderConstantF(8, _columns(w * view_proj, 4), 4)
+
+    def draw():
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFFFFFFFF, 1.0, 0)
+        dev.BeginScene()
+        dev.SetVertexShader(vs)
+        dev.SetPixelShader(ps)
+        world(D3DXMatrixIdentity(None))
+        material(mtrls[0])
+        dev.SetStreamSource(0, vb, 0, 24)
+        dev.SetIndices(ib)
+        dev.SetVertexDeclaration(decl)
+        dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, n * n, 0, tris)
+        material(mtrls[1])
+        for w in cyl_worlds:
+            world(w)
+            cyl.DrawSubset(0)
+        material(mtrls[2])
+        for w in sph_worlds:
+            world(w)
+            sph.DrawSubset(0)
+        dev.EndScene()
+    return draw
+
+
+def scene_point_light(repeats, shade=None, name="point_light", shader=None):
     dev = make_device(800, 600)
-    draw = build_point_light_scene(dev, shade)
+    draw = build_point_light_scene(dev, shade, shader)
     before = dict(dev.stats)
 
     def frame():
@@ -201,6 +286,16 @@ def scene_point_light(repeats, shade=None, name="point_light"):
 
 def scene_point_light_phong(repeats):
     return scene_point_light(repeats, D3DSHADE_PHONG, "point_light_phong")
+
+
+def scene_point_light_vs(repeats):
+    """point_light with the lecture's PointLightVS (vs_2_0) and a pass-through ps_2_0."""
+    return scene_point_light(repeats, name="point_light_vs", shader="vs")
+
+
+def scene_point_light_ps(repeats):
+    """point_light's geometry lit per pixel by the lecture's PhongPS (ps_2_0)."""
+    return scene_point_light(repeats, name="point_light_ps", shader="ps")
 
 
 def scene_tiny_tris(repeats):
@@ -512,7 +607,8 @@ def scene_effect_demos(repeats):
 
 
 SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": scene_point_light,
-          "point_light_phong": scene_point_light_phong, "tiny_tris": scene_tiny_tris,
+          "point_light_phong": scene_point_light_phong, "point_light_vs": scene_point_light_vs,
+          "point_light_ps": scene_point_light_ps, "tiny_tris": scene_tiny_tris,
           "draw_overhead": scene_draw_overhead, "lit_vertices": scene_lit_vertices,
           "point_light_grid": scene_point_light_grid, "effect_overhead": scene_effect_overhead,
           "fx_compile": scene_fx_compile, "effect_demos": scene_effect_demos}

@@ -59,6 +59,16 @@ and fragments the same way (``dev.stats``); any difference is reported.
 
 Depth is compared too (``depth_max_lsb``: the largest difference of the stored depth values,
 in units of the format's last bit).
+
+**Vertex shaders.** A vertex shader positions its vertices in float32 on the C device's VM and
+in float64 (rounded to float32 at the stage boundary) on REF, so the two can put a vertex an
+ulp apart, and a pixel centre on an edge can change hands. Each device's coverage form then
+takes its own shader positions (``shader_positions``), and the differences are reported apart:
+``coverage_vs_ulp`` counts the pixels that differ where a primitive with a moved corner covers
+(or, depth test on, wins) them, ``counter_vs_ulp`` the fragment counts those primitives
+change, and ``color_vs_flips`` the pixels of primitives with a vertex whose shader colours
+differ by more than 2/255 (a colour chosen by a comparison near its edge). Those pixels are
+left out of the colour metrics; ``coverage_mismatches`` keeps the rest, which must be 0.
 """
 
 from .scene import MAX_DIFFERING, Draw, Frame, Scene, render, replay  # noqa: F401

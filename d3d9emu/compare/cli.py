@@ -18,13 +18,14 @@ DESCRIPTION = "HAL against REF: render one scene on both devices and measure how
 def format_row(c):
     psnr = "inf" if c.psnr == math.inf else "%.1f" % c.psnr
     x, y, hv, rv = c.worst
-    return ("%-28s %6d %7d %5s %s %8.4f%% %7s  (%d,%d) %s/%s" % (
-        c.name, c.coverage_mismatches, c.covered_pixels, c.max_channel_error,
+    return ("%-28s %6d %5d %7d %5s %s %8.4f%% %7s  (%d,%d) %s/%s" % (
+        c.name, c.coverage_mismatches, getattr(c, "coverage_vs_ulp", 0), c.covered_pixels, c.max_channel_error,
         " ".join("%.3f" % v for v in c.mean_error), 100.0 * c.differing_share, psnr, x, y,
         "".join("%02x" % v for v in hv), "".join("%02x" % v for v in rv)))
 
 
-HEADER = "%-28s %6s %7s %5s %s %9s %7s  %s" % ("scene", "covmis", "covered", "max", "mean err r g b (a)",
+# covvs: coverage differences where the two devices' float32 vertex shader positions differ
+HEADER = "%-28s %6s %5s %7s %5s %s %9s %7s  %s" % ("scene", "covmis", "covvs", "covered", "max", "mean err r g b (a)",
                                               "differ", "PSNR", "worst pixel hal/ref")
 
 

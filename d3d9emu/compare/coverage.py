@@ -60,6 +60,7 @@ class _ClipRecorder:
     def __init__(self, scene):
         self.rows = [len(d.vertices) for d in scene.draws if not isinstance(d, Text)]
         self.positions = []
+        self.colours = []
 
     def clear(self, *args):
         pass
@@ -69,18 +70,28 @@ class _ClipRecorder:
         sh = dev._shaders
         if sh.vs is None or dev._decl.pretransformed:
             self.positions.append(None)
+            self.colours.append(None)
             return
-        self.positions.append(dev.process_vertices(0, self.rows[k], clip=True)["clip"])
+        out = dev.process_vertices(0, self.rows[k], clip=True)
+        self.positions.append(out["clip"])
+        self.colours.append(np.concatenate([out["diffuse"], out["specular"]], axis=1))
 
 
 def shader_positions(scene, devtype):
     """For each draw of the scene (Text left out): the clip-space positions of its vertex rows
     as the vertex shader gives them on a device of devtype, or None where no vertex shader
     runs. None for a scene without vertex shaders."""
+    return shader_outputs(scene, devtype)[0]
+
+
+def shader_outputs(scene, devtype):
+    """(positions, colours): shader_positions, and for the same draws the vertex shader's
+    COLOR0 and COLOR1 of each vertex row ((n, 8) float32). (None, None) for a scene without
+    vertex shaders."""
     from ..testing import make_device
     from .scene import ShaderCode
     if not any(isinstance(a, ShaderCode) and a.kind == "vs" for d in scene.draws for c in d.calls for a in c[1:]):
-        return None
+        return None, None
     dev = make_device(scene.width, scene.height, scene.format, scene.depth, devtype=devtype)
     rec = _ClipRecorder(scene)
     previous = device_module.set_recorder(rec)
@@ -88,12 +99,14 @@ def shader_positions(scene, devtype):
         replay(dev, scene)
     finally:
         device_module.set_recorder(previous)
-    return rec.positions
+    return rec.positions, rec.colours
 
 
-def affected_primitives(scene, a, b):
+def affected_primitives(scene, a, b, limit=None):
     """The coverage ids (1, 2, ...) of the primitives with a corner whose vertex shader position
-    differs between positions a and b (shader_positions of two devices)."""
+    differs between positions a and b (shader_positions of two devices). With limit: a and b
+    are the colours of shader_outputs, and a corner counts where a colour differs by more than
+    limit (a vertex shader that picks a colour by a comparison near its edge)."""
     ids, next_id = [], 1
     k = 0
     for d in scene.draws:
@@ -102,7 +115,10 @@ def affected_primitives(scene, a, b):
         prims = assembled(d)
         pa, pb = a[k], b[k]
         if pa is not None:
-            moved = np.any(pa.view(np.uint64) != pb.view(np.uint64), axis=1)
+            if limit is None:
+                moved = np.any(pa.view(np.uint64) != pb.view(np.uint64), axis=1)
+            else:
+                moved = np.any(np.abs(pa.astype(np.float64) - pb) > limit, axis=1)
             hit = np.nonzero(moved[prims].any(axis=1))[0]
             ids += (next_id + hit).tolist()
         next_id += len(prims)
@@ -115,10 +131,11 @@ _IDENTITY = D3DXMatrixIdentity(None)
 _TRANSFORMS = (lib.D3DTS_WORLD, lib.D3DTS_VIEW, lib.D3DTS_PROJECTION)
 
 
-def coverage_scene(scene, positions=None, only=None):
+def coverage_scene(scene, positions=None, only=None, depth=False):
     """The coverage-revealing form of a scene (see the package docstring). positions: the
     shader_positions of one device (draws a vertex shader runs take them); only: coverage ids
-    to draw (the others are left out), or None for all."""
+    to draw (the others are left out), or None for all; depth: keep the scene's depth test, so
+    each pixel's id is the primitive that won it (its counts then mean nothing)."""
     draws = []
     next_id = 1
     carried = []
@@ -174,7 +191,8 @@ def coverage_scene(scene, positions=None, only=None):
         carried = []
         calls += [("SetTransform", t, _IDENTITY if shader_pos is not None else transforms.get(t, _IDENTITY))
                   for t in _TRANSFORMS]
-        calls += [("SetRenderState", s, v) for s, v in COVERAGE_STATES]
+        calls += [("SetRenderState", s, v) for s, v in COVERAGE_STATES
+                  if not (depth and s == lib.D3DRS_ZENABLE)]
         draws.append(Draw(kind, m, out, elements=elements, calls=calls))
     return Scene(scene.name + "/coverage", draws, scene.width, scene.height, lib.D3DFMT_A8R8G8B8,
                  scene.depth, clear_color=0, clear_z=1.0)

@@ -5,7 +5,7 @@ import os
 import numpy as np
 
 from .._ffi import lib
-from .coverage import affected_primitives, coverage_maps, coverage_scene, shader_positions
+from .coverage import affected_primitives, coverage_maps, coverage_scene, shader_outputs
 from .scene import MAX_DIFFERING, render
 
 COUNTERS = ("draws", "vertices", "triangles", "triangles_clipped", "triangles_rasterized", "fragments")
@@ -19,7 +19,7 @@ class Comparison:
     def as_dict(self):
         keys = ["name", "coverage_mismatches", "coverage_vs_ulp", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
-                "hal_seconds", "ref_seconds", "counter_mismatches"]
+                "hal_seconds", "ref_seconds", "counter_mismatches", "counter_vs_ulp", "moved_primitives", "color_vs_flips"]
         return {k: getattr(self, k, None) for k in keys}
 
     @property
@@ -77,16 +77,12 @@ def compare_scene(scene, generic=False, images=False):
     ref = render(scene, lib.D3DDEVTYPE_REF)
     c.hal_seconds, c.ref_seconds = hal.seconds, ref.seconds
     channels = 4 if scene.format == lib.D3DFMT_A8R8G8B8 else 3
-    m = color_metrics(hal.rgba, ref.rgba, channels)
-    if scene.coverage_only:
-        m["max_error"] = [0] * channels
-    for k, v in m.items():
-        setattr(c, k, v)
     c.depth_max_lsb = depth_lsb_difference(hal.depth, ref.depth, scene.depth)
     # vertex shader draws: each device's coverage from its own shader positions; mismatches
     # where a primitive with a vertex the two devices' float32 shader arithmetic put apart
     # covers a pixel (on either device) are counted apart, as coverage_vs_ulp
-    hal_pos, ref_pos = shader_positions(scene, lib.D3DDEVTYPE_HAL), shader_positions(scene, lib.D3DDEVTYPE_REF)
+    (hal_pos, hal_col), (ref_pos, ref_col) = (shader_outputs(scene, lib.D3DDEVTYPE_HAL),
+                                              shader_outputs(scene, lib.D3DDEVTYPE_REF))
     hal_cov = render(coverage_scene(scene, hal_pos), lib.D3DDEVTYPE_HAL, generic)
     ref_cov = render(coverage_scene(scene, ref_pos), lib.D3DDEVTYPE_REF)
     hal_ids, hal_counts = coverage_maps(hal_cov.rgba)
@@ -100,11 +96,46 @@ def compare_scene(scene, generic=False, images=False):
             _, counts = coverage_maps(render(coverage_scene(scene, pos, only=moved), devtype, generic).rgba)
             by_vs |= counts > 0
     by_vs &= mismatch
+    if len(moved):
+        # which primitive wins a pixel's depth test can differ too where primitives meet at
+        # nearly the same depth (a wireframe's lines at their shared vertices)
+        win = [coverage_maps(render(coverage_scene(scene, pos, depth=True), devtype, generic).rgba)[0]
+               for devtype, pos in ((lib.D3DDEVTYPE_HAL, hal_pos), (lib.D3DDEVTYPE_REF, ref_pos))]
+        by_vs |= (win[0] != win[1]) & (np.isin(win[0], moved) | np.isin(win[1], moved))
     c.coverage_vs_ulp = int(by_vs.sum())
     mismatch &= ~by_vs
     c.coverage_mismatches = int(mismatch.sum())
+    # the colours of the pixels whose coverage the shader positions decided differently are
+    # not compared (they are counted above), nor those of primitives with a vertex whose shader
+    # colours the devices put more than 2/255 apart (a colour chosen by a comparison whose
+    # operands, within the rule table's bounds, fall on different sides: counted as
+    # color_vs_flips, in pixels)
+    excluded = by_vs.copy()
+    c.color_vs_flips = 0
+    if hal_col is not None:
+        flipped = affected_primitives(scene, hal_col, ref_col, limit=2.0 / 255.0)
+        if len(flipped):
+            _, counts = coverage_maps(render(coverage_scene(scene, ref_pos, only=flipped),
+                                             lib.D3DDEVTYPE_REF).rgba)
+            c.color_vs_flips = int((counts > 0).sum())
+            excluded |= counts > 0
+    hal_rgba = hal.rgba
+    if excluded.any():
+        hal_rgba = hal.rgba.copy()
+        hal_rgba[excluded] = ref.rgba[excluded]
+    m = color_metrics(hal_rgba, ref.rgba, channels)
+    if scene.coverage_only:
+        m["max_error"] = [0] * channels
+    for k, v in m.items():
+        setattr(c, k, v)
     # Both devices count the same things: primitives assembled, clipped, rasterized, fragments.
-    c.counter_mismatches = {k: (hal.stats[k], ref.stats[k]) for k in COUNTERS if hal.stats[k] != ref.stats[k]}
+    # Where the vertex shader's float32 positions differ (moved primitives), the fragment
+    # count may too: that difference is reported apart, as counter_vs_ulp.
+    counters = {k: (hal.stats[k], ref.stats[k]) for k in COUNTERS if hal.stats[k] != ref.stats[k]}
+    c.counter_vs_ulp = {}
+    if len(moved) and "fragments" in counters:
+        c.counter_vs_ulp["fragments"] = counters.pop("fragments")
+    c.counter_mismatches = counters
     c.covered_pixels = int((ref_counts > 0).sum())
     c.ref_counts, c.hal_counts = ref_counts, hal_counts
     if images:

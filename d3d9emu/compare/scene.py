@@ -154,12 +154,14 @@ def replay(dev, scene):
     dev.EndScene()
 
 
-def render(scene, devtype, generic=False):
+def render(scene, devtype, generic=False, threads=None, simd=None):
     """Render a scene on a new device of devtype (D3DDEVTYPE_HAL or D3DDEVTYPE_REF). generic:
-    force the C device's generic span functions (D3D9EMU_OPT_FORCE_GENERIC)."""
-    dev = make_device(scene.width, scene.height, scene.format, scene.depth, devtype=devtype)
-    if generic:
-        dev.set_options(force_generic=True)
+    force the C device's generic span functions (D3D9EMU_OPT_FORCE_GENERIC); threads: its
+    rasterizer thread count (None: the default); simd=False: its portable loops and shader VM
+    (D3D9EMU_OPT_NO_SIMD)."""
+    dev = make_device(scene.width, scene.height, scene.format, scene.depth, devtype=devtype, threads=threads)
+    if generic or simd is not None:
+        dev.set_options(force_generic=True if generic else None, simd=simd)
     t0 = time.perf_counter()
     replay(dev, scene)
     seconds = time.perf_counter() - t0

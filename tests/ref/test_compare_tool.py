@@ -99,6 +99,11 @@ def test_samples_hal_against_ref(name):
     c = compare_scene(scene)
     assert c.covered_pixels > 0 and c.coverage_mismatches == 0 and not c.counter_mismatches
     assert c.max_channel_error <= 1 and c.differing_share <= compare.MAX_DIFFERING
+    # vertex shader scenes: where the devices' float32 positions differ by an ulp, a few pixels
+    # change hands (counted apart); a few, never a visible share
+    assert c.coverage_vs_ulp <= 1e-3 * c.covered_pixels and c.color_vs_flips <= 1e-3 * c.covered_pixels
+    for hal, ref in c.counter_vs_ulp.values():
+        assert abs(hal - ref) <= 1e-4 * ref
 
 
 def test_command(capsys, tmp_path):

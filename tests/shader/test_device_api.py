@@ -336,26 +336,37 @@ def test_caps_agree_with_the_validator(device):
                                       D3DXSHADER_SKIPVALIDATION))
 
 
-# ---------------------------------------------------------------- draws that cannot run yet
-@pytest.mark.hal_only("the C device refuses shader draws until its VM integration")
-def test_hal_draw_with_a_shader_is_refused(device):
-    from d3d9emu import D3DFVF_DIFFUSE, D3DFVF_XYZ, D3DFVF_XYZRHW, D3DPT_TRIANGLELIST
+# ---------------------------------------------------------------- draws with shaders, both devices
+def test_draws_mix_shaders_and_fixed_function(device):
+    from d3d9emu import (D3DCLEAR_TARGET, D3DCLEAR_ZBUFFER, D3DCULL_NONE, D3DFVF_DIFFUSE, D3DRS_CULLMODE, D3DFVF_XYZ, D3DFVF_XYZRHW, D3DPT_TRIANGLELIST,
+                         D3DRS_LIGHTING)
+    from d3d9emu.testing import frame
+    # a vertex shader that never writes oD0 feeds the fixed-function pixel stage white (its
+    # stage default); c0..c3 the identity, so oPos is the position as given (clip space)
     device.SetFVF(D3DFVF_XYZ)
-    tri = np.zeros((3, 3), np.float32)
+    device.SetRenderState(D3DRS_LIGHTING, 0)
+    device.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    tri = np.array([[-1, -1, .5], [-1, 3, .5], [3, -1, .5]], np.float32)
     device.SetVertexShader(device.CreateVertexShader(asm(SIMPLE_VS)))
-    with pytest.raises(D3DError) as e:
-        device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, tri, 12)
-    assert e.value.hr == D3DERR_INVALIDCALL and "does not run shaders" in e.value.message
-    # pretransformed vertices bypass the vertex shader: fixed function draws them
+    device.SetVertexShaderConstantF(0, np.eye(4, dtype=np.float32).ravel(), 4)
+    device.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, tri, 12)
+    assert (frame(device)[..., :3] == 255).all()
+    # pretransformed vertices bypass the vertex shader (Wine wined3d use_vs()): fixed function
     device.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
     v = np.zeros(3, [("p", "<f4", 4), ("c", "<u4")])
-    v["p"] = [[0, 0, 0, 1], [63, 0, 0, 1], [0, 63, 0, 1]]
+    v["p"] = [[0, 0, 0, 1], [128, 0, 0, 1], [0, 128, 0, 1]]
     v["c"] = 0xFF00FF00
     device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, v, 20)
-    device.SetPixelShader(device.CreatePixelShader(asm(SIMPLE_PS)))
-    with pytest.raises(D3DError) as e:
-        device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, v, 20)
-    assert "pixel shader" in e.value.message
+    assert tuple(frame(device)[2, 2]) == (0, 255, 0, 255)
+    # ... and feed a pixel shader: a constant colour, then one computed from v0
+    device.SetPixelShader(device.CreatePixelShader(asm("ps_2_0\ndef c0, 1, 0, 0.5, 1\nmov oC0, c0\n")))
+    device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, v, 20)
+    assert tuple(frame(device)[2, 2]) == (255, 0, 128, 255)
+    device.SetPixelShader(device.CreatePixelShader(asm("ps_2_0\ndcl v0\ndef c0, 1, 0, 0, 0\n"
+                                                       "add r0, v0.yzxw, c0\nmov oC0, r0\n")))
+    device.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, v, 20)
+    assert tuple(frame(device)[2, 2]) == (255, 0, 0, 255)
 
 
 # ---------------------------------------------------------------- state blocks

@@ -21,6 +21,19 @@ def test_shader_scene_renders_on_ref(name):
     assert np.array_equal(frame.rgba, again.rgba)      # deterministic
 
 
+@pytest.mark.parametrize("name", sorted(SHADER_CASES))
+def test_shader_scene_same_bits_in_every_hal_configuration(name):
+    # one or two threads, the native (AVX2 / AVX-512) or the portable shader VM and loops,
+    # the fast or the generic spans: the same colour and depth bits
+    scene = shader_case(name)
+    frames = [render(scene, lib.D3DDEVTYPE_HAL, generic=g, threads=t, simd=s)
+              for t, s, g in ((1, True, False), (2, True, False), (1, False, False), (2, False, True))]
+    for f in frames[1:]:
+        assert np.array_equal(f.rgba, frames[0].rgba)
+        assert f.depth is None or np.array_equal(f.depth, frames[0].depth)
+    assert frames[0].stats["shaded_vertices"] + frames[0].stats["shaded_fragments"] > 0
+
+
 def test_compare_cli_reports_shader_scenes(capsys):
     assert cli.main(["--shaders", "docs_fill_rule"]) == 0
     out = capsys.readouterr().out
@@ -61,3 +74,18 @@ def test_capture_records_shaders_and_their_constants():
     replayed = render(scene, lib.D3DDEVTYPE_REF)
     assert np.array_equal(replayed.rgba, got["frame"])
     assert len(np.unique(got["frame"].reshape(-1, 4), axis=0)) > 50
+
+
+@pytest.mark.parametrize("name", ["point_light_demo", "phong_demo", "colored_waves_demo"])
+def test_demo_same_bits_on_one_and_two_threads_and_both_vms(name):
+    # the lecture's demos, large enough to be shared between the two threads (vertex shader
+    # chunks on both, rows split): the same bits as one thread, and as the portable VM
+    from d3d9emu.compare import sample_scene
+    scene = sample_scene(name)
+    one = render(scene, lib.D3DDEVTYPE_HAL, threads=1)
+    two = render(scene, lib.D3DDEVTYPE_HAL, threads=2)
+    portable = render(scene, lib.D3DDEVTYPE_HAL, threads=2, simd=False)
+    assert two.stats["threaded_draws"] + two.stats["queued_draws"] > 0
+    assert one.stats["shaded_vertices"] > 0
+    for f in (two, portable):
+        assert np.array_equal(f.rgba, one.rgba) and np.array_equal(f.depth, one.depth)
