@@ -22,14 +22,13 @@ import numpy as np
 import pytest
 
 from d3d9emu import D3DDEVTYPE_REF
-from d3d9emu.testing.plugin import shaders_ref_only
+
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "golden"))
 from golden import load_sample, render_sample  # noqa: E402
 
 
-@shaders_ref_only()
 def test_fixed_function_equation_as_an_effect_draws_the_fixed_function_frame(devtype, tmp_path, monkeypatch):
     shutil.copy(os.path.join(HERE, "fx", "fixedpointlight.fx"), tmp_path / "pointlight.fx")
     demo = load_sample("point_light_demo")
