@@ -810,7 +810,7 @@ class D3DApp:
         elif msg == lib.WM_DESTROY:
             PostQuitMessage(0)
         elif msg == lib.WM_KEYDOWN:
-            if wParam == VK_ESCAPE:
+            if wParam == lib.VK_ESCAPE:
                 self.enableFullScreenMode(False)
             elif wParam == ord("F"):
                 self.enableFullScreenMode(True)

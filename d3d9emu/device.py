@@ -1353,9 +1353,9 @@ class IDirect3DDevice9(Unknown):
         self._check_alive()
         SrcStartIndex, VertexCount = to_uint(SrcStartIndex, "SrcStartIndex"), to_uint(VertexCount, "VertexCount")
         with self._lock:
-            return self._process_vertices(SrcStartIndex, VertexCount)
+            return self._process_vertices(SrcStartIndex, VertexCount, bool(clip))
 
-    def _process_vertices(self, SrcStartIndex, VertexCount):
+    def _process_vertices(self, SrcStartIndex, VertexCount, clip):
         limit = self._vertex_limit()
         if self._shaders.vs is not None:
             self._check_shader_draw(pixel=False)
