@@ -3068,10 +3068,11 @@ class IDirect3DDevice9:
         ...
     @property
     def is_reference(self) -> Any: ...
-    def process_vertices(self, SrcStartIndex: Any, VertexCount: Any) -> Any:
+    def process_vertices(self, SrcStartIndex: Any, VertexCount: Any, clip: Any = ...) -> Any:
         """d3d9emu extension: the vertex stage's float results for VertexCount vertices of the
         current streams, as a dict of numpy arrays: position (x, y, z, rhw in screen space),
-        diffuse and specular (rgba floats in [0, 1])."""
+        diffuse and specular (rgba floats in [0, 1]); with clip=True also "clip", the clip-space
+        positions (float64, what clipping and projection start from: a vertex shader's oPos)."""
         ...
     @property
     def released(self) -> Any: ...
