@@ -28,3 +28,5 @@ __all__ = (list(_constants_all) + list(_types_all) + list(_d3dx_all) + list(_din
     "IDirect3DStateBlock9",
 ])
 __all__ += ["IDirect3DVertexShader9", "IDirect3DPixelShader9"]
+from .texture import IDirect3DBaseTexture9, IDirect3DCubeTexture9, IDirect3DTexture9
+__all__ += ["IDirect3DBaseTexture9", "IDirect3DTexture9", "IDirect3DCubeTexture9"]

@@ -48,6 +48,7 @@ def device_caps(devtype, software=False):
                    lib.D3DPSHADECAPS_ALPHAGOURAUDBLEND)
     c.LineCaps = lib.D3DLINECAPS_ZTEST | lib.D3DLINECAPS_BLEND | lib.D3DLINECAPS_ALPHACMP
     c.MaxTextureWidth = c.MaxTextureHeight = lib.D3D9EMU_MAX_TARGET_SIZE
+    _texture_caps(c)
     gb = float(lib.D3D9EMU_GUARD_BAND)
     c.GuardBandLeft, c.GuardBandTop, c.GuardBandRight, c.GuardBandBottom = -gb, -gb, gb, gb
     c.MaxVertexW = 1e10
@@ -69,6 +70,28 @@ def device_caps(devtype, software=False):
     c.DeclTypes = 0x3FF
     c.NumSimultaneousRTs = 1
     return c
+
+
+def _texture_caps(c):
+    """What the samplers do (d3d9emu/samplers.py, docs/behaviour.md §13): any size (no POW2
+    or NONPOW2CONDITIONAL restriction), mip chains, cube maps, projected coordinates; point,
+    linear and anisotropic filtering, point and linear mip filtering; every address mode."""
+    c.TextureCaps = (lib.D3DPTEXTURECAPS_PERSPECTIVE | lib.D3DPTEXTURECAPS_ALPHA | lib.D3DPTEXTURECAPS_PROJECTED |
+                     lib.D3DPTEXTURECAPS_CUBEMAP | lib.D3DPTEXTURECAPS_MIPMAP | lib.D3DPTEXTURECAPS_MIPCUBEMAP)
+    filters = (lib.D3DPTFILTERCAPS_MINFPOINT | lib.D3DPTFILTERCAPS_MINFLINEAR | lib.D3DPTFILTERCAPS_MINFANISOTROPIC |
+               lib.D3DPTFILTERCAPS_MIPFPOINT | lib.D3DPTFILTERCAPS_MIPFLINEAR | lib.D3DPTFILTERCAPS_MAGFPOINT |
+               lib.D3DPTFILTERCAPS_MAGFLINEAR | lib.D3DPTFILTERCAPS_MAGFANISOTROPIC)
+    c.TextureFilterCaps = c.CubeTextureFilterCaps = filters
+    c.VertexTextureFilterCaps = filters
+    c.TextureAddressCaps = (lib.D3DPTADDRESSCAPS_WRAP | lib.D3DPTADDRESSCAPS_MIRROR | lib.D3DPTADDRESSCAPS_CLAMP |
+                            lib.D3DPTADDRESSCAPS_BORDER | lib.D3DPTADDRESSCAPS_INDEPENDENTUV |
+                            lib.D3DPTADDRESSCAPS_MIRRORONCE)
+    c.RasterCaps |= lib.D3DPRASTERCAPS_MIPMAPLODBIAS | lib.D3DPRASTERCAPS_ANISOTROPY
+    c.MaxAnisotropy = lib.D3D9EMU_MAX_ANISOTROPY
+    c.MaxTextureRepeat = 0          # no limit on coordinates (float64 / float32 wrap, §13.3)
+    c.MaxTextureAspectRatio = lib.D3D9EMU_MAX_TARGET_SIZE
+    c.DevCaps |= lib.D3DDEVCAPS_TEXTURESYSTEMMEMORY | lib.D3DDEVCAPS_TEXTUREVIDEOMEMORY
+    c.Caps2 |= lib.D3DCAPS2_DYNAMICTEXTURES
 
 
 def _shader_caps(c, software):

@@ -26,6 +26,7 @@ from .hresult import D3DError, invalid_call
 from .ref import RefBackend
 from .resource import Unknown
 from .shader.objects import IDirect3DPixelShader9, IDirect3DVertexShader9, ShaderBindings, create_shader
+from .samplers import SamplerBindings
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
 from .types import (D3DDECL_END, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS, D3DRECT,
                     D3DVIEWPORT9, RECT)
@@ -164,6 +165,7 @@ class IDirect3DDevice9(Unknown):
         self._capture_dir = os.environ.get("D3D9EMU_CAPTURE_DIR") or None
         self.frame_count = 0
         self._shaders = ShaderBindings(flags)
+        self._samplers = SamplerBindings()
         self._create_swap_chain(pp)
         self._reset_state()
 
@@ -223,6 +225,7 @@ class IDirect3DDevice9(Unknown):
         self._software_vp = bool(self._flags & lib.D3DCREATE_SOFTWARE_VERTEXPROCESSING)
         self._shaders.reset()
         self._shaders.software = self._software_vp
+        self._samplers.reset()
 
     def _finish_draws(self):
         """Wait for the worker thread's part of the last draw (csrc/schedule.c)."""
@@ -419,6 +422,7 @@ class IDirect3DDevice9(Unknown):
                 c |= 0xFF000000        # the unused byte reads as opaque, as the draws write it
             for x0, y0, x1, y1 in rects:
                 lib.d3d9emu_fill(self._ctx, rt._cptr, rt.pitch, 4, x0, y0, x1, y1, c, 0)
+            self._touch_target()
         if Flags & (lib.D3DCLEAR_ZBUFFER | lib.D3DCLEAR_STENCIL):
             z, stencil = float(Z), int(Stencil) & 0xFF    # encoded for the format in C, beside the fill
             for x0, y0, x1, y1 in rects:
@@ -940,7 +944,15 @@ class IDirect3DDevice9(Unknown):
             hr = self._backend.draw(d)
         if hr != 0:
             self._raise_draw_error(hr)
+        self._touch_target()
         return D3D_OK
+
+    def _touch_target(self):
+        """A draw or Clear changed the render target: when it is a texture's level, the
+        texture changed (d3d9emu/texture.py)."""
+        tex = getattr(self._render_target, "_texture", None)
+        if tex is not None:
+            tex._changed(self._render_target._level)
 
     def _raise_draw_error(self, hr):
         hr &= _U32
@@ -1241,6 +1253,46 @@ class IDirect3DDevice9(Unknown):
                                "fixed function" % ("vertex" if uses_vs else "pixel",
                                                    "reference device" if self._backend is not None
                                                    else "C device (D3DDEVTYPE_HAL)"))
+
+    # ---------------------------------------------------------------- textures and samplers
+    # (the objects: d3d9emu/texture.py; the sampler table: d3d9emu/samplers.py)
+    def CreateTexture(self, Width, Height, Levels, Usage, Format, Pool, pSharedHandle=None):
+        """-> IDirect3DTexture9 (Levels 0: the whole chain down to 1x1)."""
+        self._check_alive()
+        from .texture import IDirect3DTexture9
+        return IDirect3DTexture9(self, Width, Height, Levels, Usage, Format, Pool)
+
+    def CreateCubeTexture(self, EdgeLength, Levels, Usage, Format, Pool, pSharedHandle=None):
+        """-> IDirect3DCubeTexture9 of six EdgeLength x EdgeLength faces."""
+        self._check_alive()
+        from .texture import IDirect3DCubeTexture9
+        return IDirect3DCubeTexture9(self, EdgeLength, Levels, Usage, Format, Pool)
+
+    def UpdateTexture(self, pSourceTexture, pDestinationTexture):
+        self._check_alive()
+        from .texture import update_texture
+        return update_texture(pSourceTexture, pDestinationTexture)
+
+    def SetTexture(self, Stage, pTexture):
+        """Bind a texture to sampler Stage (0..15, D3DDMAPSAMPLER, D3DVERTEXTEXTURESAMPLER0..3);
+        None unbinds. Binding does not add a reference (Wine device.c test_refcount)."""
+        self._check_alive()
+        self._samplers.set_texture(Stage, pTexture)
+        return D3D_OK
+
+    def GetTexture(self, Stage):
+        """The texture bound to sampler Stage, with a reference added, or None."""
+        self._check_alive()
+        return self._samplers.get_texture(Stage)
+
+    def SetSamplerState(self, Sampler, Type, Value):
+        self._check_alive()
+        self._samplers.set_state(Sampler, Type, Value)
+        return D3D_OK
+
+    def GetSamplerState(self, Sampler, Type):
+        self._check_alive()
+        return self._samplers.get_state(Sampler, Type)
 
     # ---------------------------------------------------------------- state blocks, windows
     # (book 2's framework helper; the state-block registry is d3d9emu/stateblock.py)

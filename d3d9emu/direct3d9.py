@@ -56,6 +56,9 @@ class IDirect3D9(Unknown):
             ok = CheckFormat in DEPTH_FORMATS
         elif Usage & lib.D3DUSAGE_RENDERTARGET:
             ok = CheckFormat in RENDER_TARGET_FORMATS
+        elif RType in (lib.D3DRTYPE_TEXTURE, lib.D3DRTYPE_CUBETEXTURE):
+            from .texformats import FORMATS as TEXTURE_FORMATS
+            ok = CheckFormat in TEXTURE_FORMATS
         else:
             ok = CheckFormat in FORMATS
         if not ok:

@@ -9,6 +9,8 @@ from .font import *  # noqa: F401,F403
 from .font import __all__ as _font_all
 from .effect import *  # noqa: F401,F403
 from .effect import __all__ as _effect_all
+from .texture import *  # noqa: F401,F403
+from .texture import __all__ as _texture_all
 from ..types import D3DDECL_END
 from .shader import (D3DXAssembleShader, D3DXAssembleShaderFromFile, D3DXDisassembleShader, D3DXGetShaderSize,
                      D3DXGetShaderVersion)
@@ -30,6 +32,7 @@ __all__ += list(_math_all)
 __all__ += list(_mesh_all)
 __all__ += list(_font_all)
 __all__ += list(_effect_all)
+__all__ += list(_texture_all)
 
 
 def D3DXGetFVFVertexSize(FVF):

@@ -34,7 +34,9 @@ def D3DXSaveSurfaceToFile(pDestFile, DestFormat, pSrcSurface, pSrcPalette=None, 
         if not (0 <= l < r <= pSrcSurface.width and 0 <= t < b <= pSrcSurface.height):
             raise invalid_call("pSrcRect (%d, %d, %d, %d) is outside the surface" % (l, t, r, b))
         rgba = rgba[t:b, l:r]
-    has_alpha = pSrcSurface.format in (lib.D3DFMT_A8R8G8B8, lib.D3DFMT_A8B8G8R8, lib.D3DFMT_A1R5G5B5)
+    from ..texformats import FORMATS as TEXTURE_FORMATS
+    tf = TEXTURE_FORMATS.get(pSrcSurface.format)
+    has_alpha = tf is not None and tf.alpha
     kind = _PIL_FORMATS[DestFormat]
     if has_alpha and kind in ("PNG", "BMP", "TGA"):
         img = Image.fromarray(rgba, "RGBA")
