@@ -26,7 +26,8 @@ from .hresult import D3DError, invalid_call
 from .ref import RefBackend
 from .resource import Unknown
 from .shader.objects import IDirect3DPixelShader9, IDirect3DVertexShader9, ShaderBindings, create_shader
-from .samplers import SamplerBindings
+from .samplers import SamplerBindings, check_hal_draw
+from .texstages import TextureStages
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
 from .types import (D3DDECL_END, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS, D3DRECT,
                     D3DVIEWPORT9, RECT)
@@ -166,6 +167,7 @@ class IDirect3DDevice9(Unknown):
         self.frame_count = 0
         self._shaders = ShaderBindings(flags)
         self._samplers = SamplerBindings()
+        self._stages = TextureStages()
         self._create_swap_chain(pp)
         self._reset_state()
 
@@ -226,6 +228,7 @@ class IDirect3DDevice9(Unknown):
         self._shaders.reset()
         self._shaders.software = self._software_vp
         self._samplers.reset()
+        self._stages.reset()
 
     def _finish_draws(self):
         """Wait for the worker thread's part of the last draw (csrc/schedule.c)."""
@@ -939,6 +942,7 @@ class IDirect3DDevice9(Unknown):
         if _recorder is not None:
             _recorder.draw(self, d)
         if self._backend is None:
+            check_hal_draw(self)             # until the C device samples textures (d3d9emu/samplers.py)
             hr = lib.d3d9emu_draw(self._ctx, d)
         else:
             hr = self._backend.draw(d)
@@ -1293,6 +1297,16 @@ class IDirect3DDevice9(Unknown):
     def GetSamplerState(self, Sampler, Type):
         self._check_alive()
         return self._samplers.get_state(Sampler, Type)
+
+    def SetTextureStageState(self, Stage, Type, Value):
+        """A D3DTSS_* state of texture stage Stage (0..7); d3d9emu/texstages.py."""
+        self._check_alive()
+        self._stages.set_state(Stage, Type, Value)
+        return D3D_OK
+
+    def GetTextureStageState(self, Stage, Type):
+        self._check_alive()
+        return self._stages.get_state(Stage, Type)
 
     # ---------------------------------------------------------------- state blocks, windows
     # (book 2's framework helper; the state-block registry is d3d9emu/stateblock.py)

@@ -136,3 +136,35 @@ class SamplerBindings:
         if Type not in DEFAULTS:
             raise invalid_call("GetSamplerState: type %r is not a D3DSAMPLERSTATETYPE (1..13)" % (Type,))
         return int(self.states[k, Type])
+
+
+_TEXTURE_OPS = None
+
+
+def _samples_textures(program):
+    """Whether a shader program has a texture-sampling instruction."""
+    global _TEXTURE_OPS
+    if _TEXTURE_OPS is None:
+        _TEXTURE_OPS = {getattr(lib, n) for n in dir(lib)
+                        if n.startswith("D3DSIO_TEX") and n not in ("D3DSIO_TEXCOORD", "D3DSIO_TEXKILL",
+                                                                    "D3DSIO_TEXDEPTH", "D3DSIO_TEXM3x2PAD",
+                                                                    "D3DSIO_TEXM3x3PAD", "D3DSIO_TEXDP3",
+                                                                    "D3DSIO_TEXM3x3", "D3DSIO_TEXM3x2DEPTH")}
+    return any(ins.opcode in _TEXTURE_OPS for ins in program.code)
+
+
+def check_hal_draw(device):
+    """The C device does not sample textures yet: a draw that would sample one raises instead
+    of drawing untextured (a fixed-function stage that reads a bound texture, or a shader
+    with a texture instruction)."""
+    from .texstages import used_stages
+    sh = device._shaders
+    for program in (sh.vs.program if sh.vs is not None else None, sh.ps.program if sh.ps is not None else None):
+        if program is not None and _samples_textures(program):
+            raise D3DError(lib.E_NOTIMPL, "the C device (D3DDEVTYPE_HAL) does not sample textures yet: this draw's "
+                           "shader samples one; draw it on D3DDEVTYPE_REF")
+    if sh.ps is None:
+        for stage, reads in used_stages(device):
+            if reads:
+                raise D3DError(lib.E_NOTIMPL, "the C device (D3DDEVTYPE_HAL) does not sample textures yet: texture "
+                               "stage %d reads the texture bound to it; draw it on D3DDEVTYPE_REF" % stage)

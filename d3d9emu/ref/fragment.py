@@ -142,7 +142,7 @@ class FragmentQueue:
         x0, y0, x1, y1 = self.state.rect
         inside = (frags.x >= x0) & (frags.x < x1) & (frags.y >= y0) & (frags.y < y1)
         if not inside.all():
-            frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside])
+            frags = frags.select(inside)
         if len(frags):
             self.parts.append(frags)
             self.held += len(frags)
@@ -158,12 +158,16 @@ class FragmentQueue:
         y = np.concatenate([f.y for f in self.parts])
         z = np.concatenate([f.z for f in self.parts])
         vary = np.concatenate([np.asarray(f.vary) for f in self.parts])
+        quad = None
+        if getattr(self.state, "needs_quads", False):
+            quad = np.concatenate([f.quad for f in self.parts])
         self.parts, self.held = [], 0
-        if getattr(self.shader, "ps", None) is not None:
-            # the pixel shader on every fragment, then the tests (R24: killed fragments write
-            # nothing; oDepth replaces the interpolated depth). Running it before the depth
-            # test gives what early depth would: a pixel shader has no other effect.
-            color, depth, killed = self.shader.run_pixel(x, y, vary)
+        if getattr(self.shader, "ps", None) is not None or getattr(self.shader, "textured", False):
+            # the pixel shader (or the textured stage cascade, ref/texstage.py) on every
+            # fragment, then the tests (R24: killed fragments write nothing; oDepth replaces
+            # the interpolated depth). Running it before the depth test gives what early
+            # depth would: a pixel shader has no other effect.
+            color, depth, killed = self.shader.run_pixel(x, y, vary, quad)
             if depth is not None:
                 z = depth
             keep = ~killed

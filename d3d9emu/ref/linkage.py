@@ -68,7 +68,8 @@ def run_vertex_shader(state, desc, first, n, bindings):
         # Windows drivers give 0 for a missing COLOR0 and for a missing TEXCOORD1)
         inputs[(R.D3DSPR_INPUT, d.dst.index)] = (fetch_element(desc, k, first, n) if k is not None
                                                  else np.zeros((n, 4), np.float32))
-    res = execute(prog, bindings.vs_constants(), inputs, n)
+    from .texture_shader import ShaderTextures
+    res = execute(prog, bindings.vs_constants(), inputs, n, textures=ShaderTextures(state.device, vertex=True))
     out, written = res.outputs, res.written
 
     def reg(key, init):
@@ -205,9 +206,18 @@ class ProgrammableStage:
         n = self.n
         return (c0 if c0 is not None else np.ones((n, 4)), c1 if c1 is not None else np.zeros((n, 4)))
 
-    def run_pixel(self, x, y, vary):
+    def run_pixel(self, x, y, vary, quad=None):
         """Run the pixel shader on fragments at (x, y) with their interpolated varyings.
-        Returns (colour (m, 4), depth (m,) or None, killed (m,) bool)."""
+        Returns (colour (m, 4), depth (m,) or None, killed (m,) bool). A shader that samples
+        or takes derivatives (``quad``: the varyings of each fragment's 2x2 quad, raster.py)
+        runs on all four pixels of every fragment's quad, in lockstep, and each fragment keeps
+        its own pixel's results (ref/texture_shader.py)."""
+        if quad is not None:
+            from .texture_shader import run_quads
+            return run_quads(self, x, y, vary, quad)
+        return self._run_pixel(x, y, vary)
+
+    def _run_pixel(self, x, y, vary, textures=None):
         prog = self.ps.program
         v = prog.version
         m = len(x)
@@ -233,7 +243,7 @@ class ProgrammableStage:
             misc[0] = np.stack([x, y, np.zeros(m), np.zeros(m)], axis=1).astype(np.float64)
             if lay.face is not None:
                 misc[1] = np.repeat(vary[:, lay.face][:, None], 4, axis=1)
-        res = execute(prog, self.ps_constants, inputs, m, misc)
+        res = execute(prog, self.ps_constants, inputs, m, misc, textures=textures)
         color = res.outputs.get((R.D3DSPR_COLOROUT, 0))
         if color is None:
             color = np.zeros((m, 4))
@@ -262,4 +272,7 @@ def build(state, desc, first, n, bindings, uses_vs, ff_shader=None):
         constants = None
     layout = Layout(needs, face)
     stage = ProgrammableStage(state, produced, layout, needs, n, ps, constants)
+    if ps is not None:
+        from .texture_shader import needs_quads
+        state.needs_quads = needs_quads(ps.program)
     return stage, clip, psize

@@ -32,6 +32,7 @@ import numpy as np
 
 from .._ffi import ffi, lib
 from . import clip as clipping
+from . import texstage
 from .fetch import Inputs
 from .fragment import FragmentQueue, Target
 from .raster import ScreenVertex, Triangles, line_fragments, point_fragments, snapped_area, triangle_fragments
@@ -244,6 +245,8 @@ def _prepare(device, desc, numbers):
         verts, shader = process_programmable(state, desc, first, n, device._shaders, uses_vs)
     else:
         verts, shader = process(state, Inputs(desc, first, n))
+        # textures in the fixed-function stages (ref/texstage.py)
+        shader = texstage.wrap(device, state, desc, first, n, verts, shader)
     return state, verts, shader, numbers - first
 
 

@@ -81,12 +81,20 @@ class ScreenVertex:
 
 class Fragments:
     """Pixels produced by primitives, in primitive order (each primitive's pixels distinct):
-    x, y (int64), depth z (float64) and the interpolated varyings (m, k)."""
+    x, y (int64), depth z (float64) and the interpolated varyings (m, k). ``quad``, when the
+    draw samples textures (state.needs_quads): (m, 4, k) the varyings at the four pixels of
+    each fragment's 2x2 quad, (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1) with
+    x0 = x & ~1, y0 = y & ~1 - a triangle's plane extended past its edges (helper pixels);
+    for lines and points every corner holds the fragment's own varyings (no derivatives)."""
 
-    __slots__ = ("x", "y", "z", "vary")
+    __slots__ = ("x", "y", "z", "vary", "quad")
 
-    def __init__(self, x, y, z, vary):
-        self.x, self.y, self.z, self.vary = x, y, z, vary
+    def __init__(self, x, y, z, vary, quad=None):
+        self.x, self.y, self.z, self.vary, self.quad = x, y, z, vary, quad
+
+    def select(self, keep):
+        return Fragments(self.x[keep], self.y[keep], self.z[keep], self.vary[keep],
+                         None if self.quad is None else self.quad[keep])
 
     def __len__(self):
         return len(self.x)
@@ -195,7 +203,32 @@ def triangle_fragments(state, batch):
             if batch.flat:
                 cols = batch.columns
                 vary[:, cols] = np.stack(batch.provoking)[tri][:, cols]
-    return Fragments(i, j, z, vary), int(boxed.sum())
+        quad = None
+        if getattr(state, "needs_quads", False):
+            values = np.array([[p.vary for p in c] for c in corners])
+            rhw = np.array([[p.rhw for p in c] for c in corners])
+            quad = _quad_varyings(X, Y, tri, i, j, values[tri], rhw[tri], vary)
+    return Fragments(i, j, z, vary, quad), int(boxed.sum())
+
+
+def _quad_varyings(X, Y, tri, i, j, values, rhw, vary):
+    """The varyings at the four pixels of each fragment's 2x2 quad (Fragments.quad): the same
+    barycentric formula as coverage, at pixel centres inside or outside the triangle; the
+    fragment's own pixel keeps its value exactly (flat columns included)."""
+    area = ((X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0]))[tri]
+    quad = np.empty((len(i), 4, vary.shape[1]))
+    x0, y0 = i & ~1, j & ~1
+    for q, (dx_, dy_) in enumerate(((0, 0), (1, 0), (0, 1), (1, 1))):
+        px, py = (x0 + dx_) * SUBPIXEL, (y0 + dy_) * SUBPIXEL
+        e = []
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            ax, ay = X[tri, a], Y[tri, a]
+            e.append((X[tri, b] - ax) * (py - ay) - (Y[tri, b] - ay) * (px - ax))
+        w = np.stack([e[1], e[2], e[0]], axis=1).astype(np.float64) / area[:, None].astype(np.float64)
+        quad[:, q] = interpolate(w, values, rhw)
+    own = (j & 1) * 2 + (i & 1)
+    quad[np.arange(len(i)), own] = vary
+    return quad
 
 
 def line_fragments(state, a, b, flat_vary=None):
@@ -245,7 +278,14 @@ def line_fragments(state, a, b, flat_vary=None):
         if flat_vary is not None:
             vary[:, cols] = np.asarray(flat_vary)[cols]
     x, y = (major, minor) if x_major else (minor, major)
-    return Fragments(x, y, z, vary)
+    return Fragments(x, y, z, vary, _flat_quad(state, vary))
+
+
+def _flat_quad(state, vary):
+    """Lines and points: every quad corner holds the fragment's varyings (Fragments.quad)."""
+    if not getattr(state, "needs_quads", False):
+        return None
+    return np.repeat(np.asarray(vary, np.float64)[:, None, :], 4, axis=1)
 
 
 def point_size(state, psize):
@@ -282,5 +322,6 @@ def point_fragments(state, p, psize, vary):
         return nothing
     jj, ii = np.mgrid[j0:j1 + 1, i0:i1 + 1]
     m = ii.size
-    return Fragments(ii.ravel().astype(np.int64), jj.ravel().astype(np.int64), np.full(m, p.sz),
-                     np.broadcast_to(vary, (m, len(vary))))
+    vary = np.broadcast_to(vary, (m, len(vary)))
+    return Fragments(ii.ravel().astype(np.int64), jj.ravel().astype(np.int64), np.full(m, p.sz), vary,
+                     _flat_quad(state, vary))

@@ -114,7 +114,9 @@ class _Stop(Exception):
 
 # ---------------------------------------------------------------- the run
 class _Run:
-    def __init__(self, program, consts, inputs, n, misc):
+    def __init__(self, program, consts, inputs, n, misc, textures=None):
+        self.textures = textures                          # ref/texture_shader.ShaderTextures
+        self.quads = bool(getattr(textures, "quads", False))
         self.p = program
         self.v = v = program.version
         self.n = n
@@ -590,8 +592,58 @@ class _Run:
             r5 = self.temps.get(5, self.zeros())
             self.set_depth(r5[:, 0], r5[:, 1])
             return None
-        raise self.fail(ins, "%s is not run by the reference device (it needs textures or texture-stage "
-                             "state, which d3d9emu does not have yet)" % ins.name)
+        if op in (R.D3DSIO_TEX, R.D3DSIO_TEXLDL, R.D3DSIO_TEXLDD, R.D3DSIO_DSX, R.D3DSIO_DSY):
+            return self.texture(ins)
+        raise self.fail(ins, "%s is not run by the reference device yet (of the ps_1_x texture instructions "
+                             "it runs tex, texld, texcoord, texcrd, texkill and the texm*/texdp3 arithmetic)"
+                        % ins.name)
+
+    # --- textures (ref/texture_shader.py)
+    def derivatives(self, val):
+        """(d/dx, d/dy) of (n, 4) lane values: across each 2x2 quad when the lanes are quads,
+        else 0."""
+        if not self.quads:
+            return self.zeros(), self.zeros()
+        from .texture_shader import quad_dx, quad_dy
+        return quad_dx(val), quad_dy(val)
+
+    def sample(self, index, uv, ddx, ddy, bias=None, lod=None):
+        if self.textures is None:
+            out = self.zeros()
+            out[:, 3] = 1.0
+            return out
+        return self.textures.sample(index, uv, ddx, ddy, bias, lod)
+
+    def texture(self, ins):
+        op = ins.opcode
+        v = self.v
+        if op in (R.D3DSIO_DSX, R.D3DSIO_DSY):
+            dx, dy = self.derivatives(self.read(ins.srcs[0], ins))
+            return dx if op == R.D3DSIO_DSX else dy
+        if op == R.D3DSIO_TEX and v.major == 1:
+            if v.minor < 4:                              # tex tN: coordinate N, sampler N
+                tc = self.inputs.get((R.D3DSPR_TEXTURE, ins.dst.index))
+                coord = tc if tc is not None else self.zeros()
+            else:                                        # ps_1_4 texld rN, src: sampler N
+                coord = self.read(ins.srcs[0], ins)
+            index = ins.dst.index
+        else:
+            coord = self.read(ins.srcs[0], ins)
+            index = ins.srcs[1].index
+        if op == R.D3DSIO_TEXLDL:
+            return self.sample(index, coord[:, :2], None, None, lod=coord[:, 3])
+        if op == R.D3DSIO_TEXLDD:
+            ddx, ddy = self.read(ins.srcs[2], ins), self.read(ins.srcs[3], ins)
+            return self.sample(index, coord[:, :2], ddx[:, :2], ddy[:, :2])
+        bias = None
+        uv = coord[:, :2]
+        if ins.texld_flags & R.D3DSI_TEXLD_PROJECT:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                uv = uv / coord[:, 3:4]
+        elif ins.texld_flags & R.D3DSI_TEXLD_BIAS:
+            bias = coord[:, 3]
+        ddx, ddy = self.derivatives(np.concatenate([uv, np.zeros((self.n, 2))], axis=1))
+        return self.sample(index, uv, ddx[:, :2], ddy[:, :2], bias)
 
     def texcoord_row(self, ins):
         """ps_1_x texm*/texdp3: dp3 of the texture coordinate of the destination stage with
@@ -634,6 +686,8 @@ def _src_of(d):
     return Src(d.reg_type, d.index)
 
 
-def execute(program, constants, inputs, n, misc=None):
-    """Run ``program`` over n lanes (see the module docstring)."""
-    return _Run(program, constants, inputs, n, misc).run()
+def execute(program, constants, inputs, n, misc=None, textures=None):
+    """Run ``program`` over n lanes (see the module docstring). ``textures``: what the s#
+    registers sample (ref/texture_shader.ShaderTextures; with ``quads`` set the lanes are
+    2x2 quads, four in a row, for derivatives); None samples (0, 0, 0, 1)."""
+    return _Run(program, constants, inputs, n, misc, textures).run()

@@ -93,6 +93,7 @@ class DrawState:
 
     def __init__(self, device, decl):
         s = device._state
+        self.device = device             # for the samplers and texture stages (ref/sampler.py)
         rs = [int(v) for v in s.rs]
         self.rs = rs
         self.pretransformed = bool(decl.pretransformed)
@@ -133,6 +134,7 @@ class DrawState:
         self.shade = rs[lib.D3DRS_SHADEMODE]
         self.flat = self.shade == lib.D3DSHADE_FLAT
         self.flat_columns = None        # the varyings flat shading applies to (ref/linkage.py); None: all
+        self.needs_quads = False        # fragments carry their 2x2 quad's varyings (textures; ref/raster.py)
         self.last_pixel = rs[lib.D3DRS_LASTPIXEL] != 0
         self.point_size = dword_to_float(rs[lib.D3DRS_POINTSIZE])
         self.point_min = dword_to_float(rs[lib.D3DRS_POINTSIZE_MIN])
