@@ -28,6 +28,7 @@ from .resource import Unknown
 from .shader.objects import IDirect3DPixelShader9, IDirect3DVertexShader9, ShaderBindings, create_shader
 from .samplers import SamplerBindings, check_hal_draw
 from .texstages import TextureStages
+from . import texture_groups  # noqa: F401  (registers the texture state-block groups)
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
 from .types import (D3DDECL_END, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS, D3DRECT,
                     D3DVIEWPORT9, RECT)

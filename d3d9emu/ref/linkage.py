@@ -243,6 +243,9 @@ class ProgrammableStage:
             misc[0] = np.stack([x, y, np.zeros(m), np.zeros(m)], axis=1).astype(np.float64)
             if lay.face is not None:
                 misc[1] = np.repeat(vary[:, lay.face][:, None], 4, axis=1)
+        if textures is None:
+            from .texture_shader import ShaderTextures
+            textures = ShaderTextures(self.state.device)
         res = execute(prog, self.ps_constants, inputs, m, misc, textures=textures)
         color = res.outputs.get((R.D3DSPR_COLOROUT, 0))
         if color is None:

@@ -14,7 +14,7 @@
   lambda <= 0 magnifies (MAGFILTER at the base level); above, MINFILTER and the mip filter:
   NONE the base level, POINT level floor(lambda + 1/2), LINEAR the two levels around lambda,
   blended by its fraction; the levels are clamped to [base, last], base = max(MAXMIPLEVEL,
-  the texture's LOD). ANISOTROPIC minification takes N = min(ceil(major / minor),
+  the texture's LOD) (MIPFILTER NONE: the texture's LOD alone). ANISOTROPIC minification takes N = min(ceil(major / minor),
   MAXANISOTROPY) samples evenly along the major axis of the footprint, at the level of
   major / N; ANISOTROPIC magnification is LINEAR, and NONE is POINT.
 * **SRGBTEXTURE** converts the texels' rgb from sRGB to linear before filtering.
@@ -86,7 +86,10 @@ class _Sampler:
         self.bias = dword_to_float(int(states[R.D3DSAMP_MIPMAPLODBIAS]))
         self.max_aniso = max(1, int(states[R.D3DSAMP_MAXANISOTROPY]))
         last = len(self.levels) - 1
-        self.base = min(max(int(states[R.D3DSAMP_MAXMIPLEVEL]), int(tex._lod)), last)
+        # MAXMIPLEVEL only limits mipmapping: with MIPFILTER NONE level 0 (or the texture's
+        # LOD) is sampled whatever it says (Wine visual.c maxmip_test, on Windows)
+        top = int(tex._lod) if self.mip == R.D3DTEXF_NONE else max(int(states[R.D3DSAMP_MAXMIPLEVEL]), int(tex._lod))
+        self.base = min(top, last)
         self.last = last
         self.width, self.height = self.levels[0].shape[1], self.levels[0].shape[0]
 

@@ -631,7 +631,7 @@ class _Run:
             coord = self.read(ins.srcs[0], ins)
             index = ins.srcs[1].index
         if op == R.D3DSIO_TEXLDL:
-            return self.sample(index, coord[:, :2], None, None, lod=coord[:, 3])
+            return self.sample(index, coord[:, :2], self.zeros()[:, :2], self.zeros()[:, :2], lod=coord[:, 3])
         if op == R.D3DSIO_TEXLDD:
             ddx, ddy = self.read(ins.srcs[2], ins), self.read(ins.srcs[3], ins)
             return self.sample(index, coord[:, :2], ddx[:, :2], ddy[:, :2])

@@ -150,6 +150,11 @@ def _call_nesting(v):
     return R.D3DVS20_MAX_STATICFLOWCONTROLDEPTH if v.major == 2 else 4
 
 
+# the sampling instructions the reference device runs (d3d9emu/ref/shader.py); the other
+# ps_1_x texture instructions (texbem, texreg2ar, texm3x3tex, ...) are refused at creation
+SAMPLING_RUN = frozenset((R.D3DSIO_TEX, R.D3DSIO_TEXLDL, R.D3DSIO_TEXLDD, R.D3DSIO_DSX, R.D3DSIO_DSY))
+
+
 def validate(program, limits=None, allow_textures=False):
     _Validator(program, limits or Limits(), allow_textures).run()
 
@@ -275,9 +280,9 @@ class _Validator:
         for ins in p.instructions:
             op = ins.opcode
             info = opcodes.lookup(op, v) if op != R.D3DSIO_PHASE else None
-            if info is not None and info.samples and not self.allow_textures:
-                raise _err(ins, "texture sampling (%s) is not supported yet: d3d9emu has no textures until "
-                                "the textures issue lands" % ins.name)
+            if info is not None and info.samples and not self.allow_textures and op not in SAMPLING_RUN:
+                raise _err(ins, "texture sampling (%s) is not supported yet: of the sampling instructions "
+                                "d3d9emu runs tex, texld, texldp, texldb, texldl, texldd, dsx and dsy" % ins.name)
             if op not in (R.D3DSIO_LABEL, R.D3DSIO_DCL, R.D3DSIO_DEF, R.D3DSIO_DEFI, R.D3DSIO_DEFB):
                 if self.current is None and self.main_closed:
                     raise _err(ins, "code after the main program's ret must start with a label")

@@ -16,6 +16,7 @@ from d3d9emu import (D3DError, D3DERR_INVALIDCALL, D3DFILL_SOLID, D3DFILL_WIREFR
                      D3DXFX_LARGEADDRESSAWARE, D3DXFX_NOT_CLONEABLE, D3DXMATRIX, D3DXSHADER_DEBUG, D3DXVECTOR4,
                      D3D_OK, E_FAIL, E_NOTIMPL)
 from d3d9emu.hlsl import api as hlsl_api
+from d3d9emu import D3DSAMP_MIPFILTER, D3DTEXF_LINEAR, D3DTEXF_NONE, D3DTOP_DISABLE, D3DTSS_ALPHAOP
 from d3d9emu.testing import make_device
 from effect_devices import bregs, effect_device, fregs, iregs, tokens
 
@@ -288,16 +289,19 @@ def test_pass_states_and_what_end_restores():
     assert dev.GetRenderState(D3DRS_BLENDOP) == 3
 
 
-def test_texture_states_report_clearly_without_texture_support():
-    """The device has no SetSamplerState / SetTextureStageState yet: the effect keeps the states
-    and BeginPass says which state needs them."""
-    dev = effect_device(textures=False)
+def test_texture_states_reach_the_real_device():
+    """The device's own SetSamplerState / SetTextureStageState (d3d9emu/samplers.py,
+    texstages.py) take the pass's texture states at BeginPass, and End restores them."""
+    dev = make_device()
     fx = create(dev, STATES_SRC)
-    fx.Begin(D3DXFX_DONOTSAVESTATE)
-    with pytest.raises(D3DError) as e:
-        fx.BeginPass(0)
-    assert e.value.hr == E_NOTIMPL and "AlphaOp[3]" in str(e.value) and "SetTextureStageState" in str(e.value)
+    fx.Begin(0)
+    fx.BeginPass(0)
+    assert dev.GetTextureStageState(3, D3DTSS_ALPHAOP) == 4
+    assert dev.GetSamplerState(1, D3DSAMP_MIPFILTER) == D3DTEXF_LINEAR
+    fx.EndPass()
     fx.End()
+    assert dev.GetTextureStageState(3, D3DTSS_ALPHAOP) == D3DTOP_DISABLE
+    assert dev.GetSamplerState(1, D3DSAMP_MIPFILTER) == D3DTEXF_NONE
 
 
 def test_heightcolor_wireframe_is_undone_by_end():

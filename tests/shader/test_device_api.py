@@ -75,10 +75,10 @@ def test_wrong_kind_and_bad_streams_are_invalid_calls(device):
     assert e.value.hr == D3DERR_INVALIDCALL
 
 
-def test_texture_sampling_is_refused_until_textures_exist(device):
-    src = "ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nmov oC0, r0\n"
+def test_texture_instructions_the_devices_do_not_run_are_refused(device):
+    device.CreatePixelShader(asm("ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nmov oC0, r0\n"))
     with pytest.raises(D3DError) as e:
-        device.CreatePixelShader(asm(src))
+        device.CreatePixelShader(asm("ps_1_3\ntex t0\ntexbem t1, t0\nmov r0, t1\n"))
     assert e.value.hr == D3DERR_INVALIDCALL and "not supported yet" in e.value.message
 
 

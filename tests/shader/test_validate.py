@@ -161,19 +161,20 @@ def test_predicated_instructions_need_2x():
     raises([0xFFFE0101, 0x10000001, 0x800F0000, 0xB0E41000, 0x80E40001, END], "predication needs")
 
 
-def test_textures_are_refused_until_the_textures_issue():
-    src = "ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nmov oC0, r0\n"
-    tokens = asm(src)
-    msg = raises(tokens, "texture sampling (texld) is not supported yet")
-    assert load(tokens, allow_textures=True).version.name == "ps_2_0"
-    raises(asm("ps_2_x\ndsx r0, r1\n"), "not supported yet")
-    raises(asm("ps_1_3\ntex t0\n"), "not supported yet")
-    raises(asm("vs_3_0\ndcl_2d s0\ntexldl r0, c0, s0\n"), "not supported yet")
+def test_sampling_instructions_the_reference_device_does_not_run_are_refused():
+    # texld and friends run (d3d9emu/ref/shader.py); texbem & co. are refused at creation
+    assert load(asm("ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nmov oC0, r0\n")).version.name == "ps_2_0"
+    load(asm("ps_2_x\ndsx r0, r1\nmov oC0, r0\n"))
+    load(asm("ps_1_3\ntex t0\nmov r0, t0\n"))
+    load(asm("vs_3_0\ndcl_position v0\ndcl_position o0\ndcl_2d s0\ntexldl r0, c0, s0\nmov o0, r0\n"))
+    tokens = asm("ps_1_3\ntex t0\ntexbem t1, t0\nmov r0, t1\n")
+    msg = raises(tokens, "texture sampling (texbem) is not supported yet")
+    assert load(tokens, allow_textures=True).version.name == "ps_1_3"
     # texkill, texcoord and sampler declarations are not sampling
     load(asm("ps_2_0\ndcl t0\ntexkill t0\nmov oC0, t0\n"))
     load(asm("ps_1_3\ntexcoord t0\nmov r0, t0\n"))
     load(asm("ps_2_0\ndcl_2d s0\nmov oC0, c0\n"))
-    assert "textures" in msg
+    assert "texld" in msg
 
 
 def test_software_vertex_processing_limits():
