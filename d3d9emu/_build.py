@@ -13,10 +13,10 @@ from cffi import FFI
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CSRC = os.path.join(os.path.dirname(HERE), "csrc")
-HEADERS = ["d3d9types.h", "d3d9emu.h", "shader_vm.h"]
+HEADERS = ["d3d9types.h", "d3d9emu.h", "shader_vm.h", "sampler.h"]
 SOURCES = ["context.c", "state.c", "derive.c", "fetch.c", "vertex.c", "light.c", "clip.c", "setup.c",
            "fragment.c", "fragment_avx512.c", "lines.c", "draw.c", "schedule.c", "threads.c", "surface.c",
-           "queue.c", "shader_vm.c", "shader_vm_native.c", "shader_vm_portable.c"]
+           "queue.c", "shader_vm.c", "shader_vm_native.c", "shader_vm_portable.c", "sampler.c"]
 
 
 def cdef_text():
@@ -26,7 +26,7 @@ def cdef_text():
             for line in f:
                 if re.match(r"\s*#\s*(ifndef|endif|include|if|else)\b", line):
                     continue
-                if re.match(r"\s*#\s*define\s+D3D9EMU(_D3D9TYPES|_SHADER_VM)?_H\b", line):
+                if re.match(r"\s*#\s*define\s+D3D9EMU(_D3D9TYPES|_SHADER_VM|_SAMPLER)?_H\b", line):
                     continue
                 out.append(line)
     text = "".join(out)
@@ -51,7 +51,7 @@ ffibuilder = FFI()
 ffibuilder.cdef(cdef_text())
 ffibuilder.set_source(
     "d3d9emu._native",
-    '#include "d3d9emu.h"\n#include "shader_vm.h"',
+    '#include "d3d9emu.h"\n#include "shader_vm.h"\n#include "sampler.h"',
     sources=[os.path.relpath(os.path.join(CSRC, s)) for s in SOURCES],
     include_dirs=[os.path.relpath(CSRC)],
     extra_compile_args=compile_args(),
