@@ -142,3 +142,55 @@ def test_the_hal_refuses_to_draw_untextured():
     dev.SetTextureStageState(0, D3DTSS_ALPHAOP, D3DTOP_SELECTARG2)
     draw_quad(dev, 0, 1, 0, 1)
     assert tuple(frame(dev)[3, 3]) == (255, 255, 255, 255)
+
+
+@pytest.mark.parametrize("mip", ["point", "linear"])
+def test_perspective_quads_give_each_pixel_its_own_level(mip):
+    """rhw falls from 1 to 1/8 across the quad, so u and v are projective functions of the
+    screen position, each triangle its own (its corners' u/w, v/w and 1/w planes); the level of
+    detail comes from the differences across the 2x2 quad, the triangle's planes extended to
+    the quad's pixels outside it (docs/behaviour.md §13.3), and changes along the rows."""
+    dev = make_device(W, H, devtype=D3DDEVTYPE_REF)
+    tex, levels = random_texture(dev, (64, 64), 0, seed=8)
+    dev.SetTexture(0, tex)
+    dev.SetSamplerState(0, D3DSAMP_MINFILTER, D3DTEXF_LINEAR)
+    dev.SetSamplerState(0, D3DSAMP_MAGFILTER, D3DTEXF_LINEAR)
+    dev.SetSamplerState(0, D3DSAMP_MIPFILTER, _FILT[mip])
+    v = np.zeros(4, DT)
+    v["x"] = [-0.5, W - 0.5, -0.5, W - 0.5]
+    v["y"] = [-0.5, -0.5, H - 0.5, H - 0.5]
+    v["z"], v["c"] = 0.5, 0xFFFFFFFF
+    v["rhw"] = [1.0, 0.125, 1.0, 0.125]
+    v["u"], v["v"] = [0.0, 4.0, 0.0, 4.0], [0.0, 0.0, 0.5, 0.5]
+    dev.SetFVF(FVF)
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF000000, 1.0, 0)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, v, DT.itemsize)
+    got = frame(dev)
+    model = texmodel.Model(levels, mag="linear", min="linear", mip=mip)
+    corners = [[float(c) for c in (v["x"][k], v["y"][k], v["rhw"][k], v["u"][k], v["v"][k])] for k in range(4)]
+
+    def at(tri, px, py):
+        """(u, v) at pixel centre (px, py) from a triangle's planes (screen barycentrics,
+        then the perspective weights l_k rhw_k)."""
+        (x0, y0, *_), (x1, y1, *_), (x2, y2, *_) = tri
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        l1 = ((px - x0) * (y2 - y0) - (x2 - x0) * (py - y0)) / area
+        l2 = ((x1 - x0) * (py - y0) - (px - x0) * (y1 - y0)) / area
+        ls = (1 - l1 - l2, l1, l2)
+        den = sum(l * c[2] for l, c in zip(ls, tri))
+        return tuple(sum(l * c[2] * c[k] for l, c in zip(ls, tri)) / den for k in (3, 4))
+    first, second = [corners[0], corners[1], corners[2]], [corners[1], corners[3], corners[2]]
+    levels_seen = set()
+    for y in range(H):
+        for x in range(W):
+            tri = first if (x + 0.5) / W + (y + 0.5) / H < 1 else second
+            x0, y0 = x & ~1, y & ~1
+            (ua, va), (ub, vb), (uc, vc) = at(tri, x0, y), at(tri, x0 + 1, y), at(tri, x, y0 + 1)
+            ud, vd = at(tri, x, y0)
+            dudx, dvdx, dudy, dvdy = ub - ua, vb - va, uc - ud, vc - vd
+            u, vv = at(tri, x, y)
+            want = model.sample(u, vv, dudx, dvdx, dudy, dvdy)
+            levels_seen.add(round(math.log2(max(math.hypot(dudx, dvdx), math.hypot(dudy, dvdy)) * 64)))
+            q = [math.floor(min(max(c, 0.0), 1.0) * 255.0 + 0.5) for c in want]
+            assert np.abs(got[y, x].astype(int) - q).max() <= 1, (x, y, got[y, x], q)
+    assert len(levels_seen) >= 3                      # the level really changes along the rows
