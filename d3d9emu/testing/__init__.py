@@ -4,6 +4,7 @@ and bench/ all make their devices and read their frames through here.
     from d3d9emu.testing import assert_frame_matches, frame, make_device
     dev = make_device(64, 64)                                   # HAL, A8R8G8B8, D24S8
     hal_runs_shaders()                                          # the C device draws with shaders?
+    hal_samples_textures()                                      # ... and samples textures?
     dev = make_device(800, 600, D3DFMT_X8R8G8B8, devtype=D3DDEVTYPE_REF, threads=1)
     rgba = frame(dev)                                           # (H, W, 4) uint8 copy
     assert_frame_matches(dev, "goldens/scene.png", tol=2)       # against a stored PNG
@@ -17,7 +18,8 @@ REF, the ``hal_only`` / ``ref_only`` markers, and the ``assert_frame`` fixture w
 Layout: ``devices`` (creating devices, reading frames), ``golden`` (golden-image comparison),
 ``plugin`` (pytest).
 """
-from .devices import frame, hal_runs_shaders, locked_surfaces, make_device  # noqa: F401
+from .devices import frame, hal_runs_shaders, hal_samples_textures, locked_surfaces, make_device  # noqa: F401
 from .golden import FrameMismatch, assert_frame_matches  # noqa: F401
 
-__all__ = ["FrameMismatch", "assert_frame_matches", "frame", "hal_runs_shaders", "locked_surfaces", "make_device"]
+__all__ = ["FrameMismatch", "assert_frame_matches", "frame", "hal_runs_shaders", "hal_samples_textures",
+           "locked_surfaces", "make_device"]

@@ -59,3 +59,27 @@ def hal_runs_shaders():
         ps.Release()
         dev.Release()
     return _HAL_RUNS_SHADERS[0]
+
+
+_HAL_SAMPLES_TEXTURES = []
+
+
+def hal_samples_textures():
+    """Whether the C device (D3DDEVTYPE_HAL) draws with textures (docs/behaviour.md §13): a 4x4
+    device tries one triangle through texture stage 0's default MODULATE, once per process."""
+    if not _HAL_SAMPLES_TEXTURES:
+        import numpy as np
+        from ..hresult import D3DError
+        dev = make_device(4, 4)
+        tex = dev.CreateTexture(1, 1, 1, 0, lib.D3DFMT_A8R8G8B8, lib.D3DPOOL_MANAGED, None)
+        dev.SetTexture(0, tex)
+        dev.SetFVF(lib.D3DFVF_XYZ | lib.D3DFVF_TEX1)
+        try:
+            dev.DrawPrimitiveUP(lib.D3DPT_TRIANGLELIST, 1, np.zeros(15, np.float32), 20)
+            _HAL_SAMPLES_TEXTURES.append(True)
+        except D3DError:
+            _HAL_SAMPLES_TEXTURES.append(False)
+        dev.SetTexture(0, None)
+        tex.Release()
+        dev.Release()
+    return _HAL_SAMPLES_TEXTURES[0]

@@ -42,6 +42,19 @@ def shaders_ref_only():
     return pytest.mark.ref_only(SHADERS_REF_ONLY)
 
 
+#: the reason of every ``ref_only`` texture test; the C sampler's pipeline integration removes it
+TEXTURES_REF_ONLY = "textures are sampled on the reference device only until the C sampler joins the HAL"
+
+
+def textures_ref_only():
+    """Like shaders_ref_only, for draws that sample textures: ``ref_only`` while the C device
+    refuses them (d3d9emu.testing.hal_samples_textures), nothing once it samples."""
+    from .devices import hal_samples_textures
+    if hal_samples_textures():
+        return pytest.mark.skipif(False, reason="the C device samples textures")
+    return pytest.mark.ref_only(TEXTURES_REF_ONLY)
+
+
 def pytest_addoption(parser):
     group = parser.getgroup("d3d9emu")
     group.addoption("--d3d9emu-update-goldens", action="store_true", default=False,

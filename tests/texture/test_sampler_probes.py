@@ -9,7 +9,10 @@ import numpy as np
 import pytest
 
 from d3d9emu import *
-from d3d9emu.testing import frame, make_device
+from d3d9emu.testing import frame, hal_samples_textures, make_device as new_device
+from d3d9emu.testing.plugin import textures_ref_only
+
+pytestmark = textures_ref_only()
 
 import texmodel
 
@@ -83,8 +86,8 @@ def compare(dev, model, v, tol, boundary_guard):
 @pytest.mark.parametrize("mode", list(_ADDR))
 @pytest.mark.parametrize("filt", ["point", "linear"])
 @pytest.mark.parametrize("coords", ["negative", "huge", "magnified"])
-def test_address_modes_and_filters(mode, filt, coords):
-    dev = make_device(W, H, devtype=D3DDEVTYPE_REF)
+def test_address_modes_and_filters(make_device, mode, filt, coords):
+    dev = make_device(W, H)
     tex, levels = random_texture(dev, (8, 4), 1, seed=len(mode) * 7 + len(filt))
     dev.SetTexture(0, tex)
     dev.SetSamplerState(0, D3DSAMP_ADDRESSU, _ADDR[mode])
@@ -103,8 +106,8 @@ def test_address_modes_and_filters(mode, filt, coords):
 @pytest.mark.parametrize("mip,max_mip,bias", [("point", 0, 0.0), ("linear", 0, 0.0), ("linear", 0, -0.6),
                                               ("point", 2, 0.0), ("none", 3, 0.0), ("linear", 3, 0.4)])
 @pytest.mark.parametrize("filt", ["point", "linear"])
-def test_mip_selection_and_trilinear(mip, max_mip, bias, filt):
-    dev = make_device(W, H, devtype=D3DDEVTYPE_REF)
+def test_mip_selection_and_trilinear(make_device, mip, max_mip, bias, filt):
+    dev = make_device(W, H)
     tex, levels = random_texture(dev, (64, 32), 0, seed=11)
     dev.SetTexture(0, tex)
     for s, val in ((D3DSAMP_MINFILTER, _FILT[filt]), (D3DSAMP_MAGFILTER, _FILT[filt]), (D3DSAMP_MIPFILTER, _FILT[mip]),
@@ -117,8 +120,8 @@ def test_mip_selection_and_trilinear(mip, max_mip, bias, filt):
             boundary_guard=filt == "point")
 
 
-def test_anisotropic_minification():
-    dev = make_device(W, H, devtype=D3DDEVTYPE_REF)
+def test_anisotropic_minification(make_device):
+    dev = make_device(W, H)
     tex, levels = random_texture(dev, (64, 64), 0, seed=5)
     dev.SetTexture(0, tex)
     dev.SetSamplerState(0, D3DSAMP_MINFILTER, D3DTEXF_ANISOTROPIC)
@@ -131,8 +134,9 @@ def test_anisotropic_minification():
     compare(dev, model, v, tol=1, boundary_guard=False)
 
 
+@pytest.mark.skipif(hal_samples_textures(), reason="the C device samples textures")
 def test_the_hal_refuses_to_draw_untextured():
-    dev = make_device(W, H)
+    dev = new_device(W, H)
     tex, _ = random_texture(dev, (4, 4), 1, seed=1)
     dev.SetTexture(0, tex)
     with pytest.raises(D3DError) as e:
@@ -145,12 +149,12 @@ def test_the_hal_refuses_to_draw_untextured():
 
 
 @pytest.mark.parametrize("mip", ["point", "linear"])
-def test_perspective_quads_give_each_pixel_its_own_level(mip):
+def test_perspective_quads_give_each_pixel_its_own_level(make_device, mip):
     """rhw falls from 1 to 1/8 across the quad, so u and v are projective functions of the
     screen position, each triangle its own (its corners' u/w, v/w and 1/w planes); the level of
     detail comes from the differences across the 2x2 quad, the triangle's planes extended to
     the quad's pixels outside it (docs/behaviour.md §13.3), and changes along the rows."""
-    dev = make_device(W, H, devtype=D3DDEVTYPE_REF)
+    dev = make_device(W, H)
     tex, levels = random_texture(dev, (64, 64), 0, seed=8)
     dev.SetTexture(0, tex)
     dev.SetSamplerState(0, D3DSAMP_MINFILTER, D3DTEXF_LINEAR)

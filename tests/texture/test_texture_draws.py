@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 
 from d3d9emu import *
-from d3d9emu.testing import frame, make_device
+from d3d9emu.testing import frame
+from d3d9emu.testing.plugin import textures_ref_only
+
+pytestmark = textures_ref_only()
 
 REF = D3DDEVTYPE_REF
 XYZ_TEX = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("u", "<f4"), ("v", "<f4")])
@@ -33,11 +36,11 @@ def quad_xyz(x0, y0, x1, y1):
     return v
 
 
-def test_maxmip_wine_visual():
+def test_maxmip_wine_visual(make_device):
     """Wine visual.c maxmip_test (Windows values), at a quarter of its size with the texture
     still magnified: three levels red / green / blue; with MIPFILTER NONE, MAXMIPLEVEL is
     ignored (level 0); with POINT, MAXMIPLEVEL 0..2 picks that level and 3 the last one."""
-    dev = make_device(160, 120, D3DFMT_X8R8G8B8, devtype=REF)
+    dev = make_device(160, 120, D3DFMT_X8R8G8B8)
     tex = dev.CreateTexture(32, 32, 3, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
     for lv, c in enumerate((0xFFFF0000, 0xFF00FF00, 0xFF0000FF)):
         fill(tex, lv, c)
@@ -104,8 +107,8 @@ OPS = [
 
 
 @pytest.mark.parametrize("op,want", OPS, ids=[str(o) for o, _ in OPS])
-def test_every_colour_op_with_a_texture(op, want):
-    dev = make_device(4, 4, devtype=REF)
+def test_every_colour_op_with_a_texture(make_device, op, want):
+    dev = make_device(4, 4)
     solid_texture(dev, T)
     dev.SetRenderState(D3DRS_TEXTUREFACTOR, F)
     dev.SetTextureStageState(0, D3DTSS_COLOROP, op)
@@ -120,8 +123,8 @@ def test_every_colour_op_with_a_texture(op, want):
     assert np.abs(img[1, 2].astype(int) - expect).max() <= 1, (img[1, 2], expect)
 
 
-def test_two_stages_temp_modifiers_and_specular():
-    dev = make_device(4, 4, devtype=REF)
+def test_two_stages_temp_modifiers_and_specular(make_device):
+    dev = make_device(4, 4)
     solid_texture(dev, T, 0)
     solid_texture(dev, 0xFF204060, 1)
     t1 = unpack(0xFF204060)
@@ -146,18 +149,18 @@ def test_two_stages_temp_modifiers_and_specular():
     assert np.abs(img[2, 1].astype(int) - expect).max() <= 1, (img[2, 1], expect)
 
 
-def test_a_stage_reading_an_unbound_texture_ends_the_cascade():
-    dev = make_device(4, 4, devtype=REF)
+def test_a_stage_reading_an_unbound_texture_ends_the_cascade(make_device):
+    dev = make_device(4, 4)
     solid_texture(dev, T, 0)
     dev.SetTextureStageState(1, D3DTSS_COLOROP, D3DTOP_ADD)         # stage 1 has no texture
     img = draw_tl(dev, tl_quad(4, 4, D))
     assert np.abs(img[1, 1].astype(int) - (list(q8(t[:3] * d[:3])) + [q8(t[3])])).max() <= 1
 
 
-def test_texture_transform_translates_2d_coordinates_with_the_third_row():
+def test_texture_transform_translates_2d_coordinates_with_the_third_row(make_device):
     """D3D9 applies D3DTS_TEXTUREn to (u, v, 1, 0) for 2D coordinates with COUNT2: the
     translation of a 2D texture matrix is its third row (_31, _32)."""
-    dev = make_device(8, 8, devtype=REF)
+    dev = make_device(8, 8)
     tex = dev.CreateTexture(2, 1, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
     lr = tex.LockRect(0, None, 0)
     lr.pBits[0, :8].view(np.uint32)[:] = [0xFFFF0000, 0xFF00FF00]
@@ -175,9 +178,9 @@ def test_texture_transform_translates_2d_coordinates_with_the_third_row():
     assert tuple(img[4, 2][:3]) == (255, 0, 0)
 
 
-def test_projected_coordinates_divide_per_pixel():
+def test_projected_coordinates_divide_per_pixel(make_device):
     """COUNT3 | PROJECTED: u / q and v / q after interpolation (a 3-component coordinate)."""
-    dev = make_device(8, 8, devtype=REF)
+    dev = make_device(8, 8)
     tex = dev.CreateTexture(2, 1, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
     lr = tex.LockRect(0, None, 0)
     lr.pBits[0, :8].view(np.uint32)[:] = [0xFFFF0000, 0xFF00FF00]
@@ -223,8 +226,8 @@ def draw_shader(dev, src, uv=(0, 1, 0, 1), w=16, h=16):
     return draw_tl(dev, tl_quad(w, h, uv=uv))
 
 
-def test_texld_matches_the_fixed_function_stage():
-    dev = make_device(16, 16, devtype=REF)
+def test_texld_matches_the_fixed_function_stage(make_device):
+    dev = make_device(16, 16)
     rng = np.random.default_rng(2)
     tex = dev.CreateTexture(8, 8, 0, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
     for lv in range(tex.GetLevelCount()):
@@ -253,16 +256,16 @@ def test_texld_matches_the_fixed_function_stage():
     ("ps_2_0\ndef c0, 0, 0, 0, 2\ndcl t0.xy\ndcl_2d s0\nmul r1, t0, c0.w\nmov r1.w, c0.w\n"
      "texldp r0, r1, s0\nmov oC0, r0\n", 2),                                          # (2u, 2v) / 2
 ])
-def test_shader_texture_instructions_pick_their_level(src, level):
-    dev = make_device(16, 16, devtype=REF)
+def test_shader_texture_instructions_pick_their_level(make_device, src, level):
+    dev = make_device(16, 16)
     mip_texture(dev)
     img = draw_shader(dev, src)
     g = 32 * level + 16
     assert tuple(img[5, 6][:3]) == (g, g, g)
 
 
-def test_dsx_dsy_are_quad_differences():
-    dev = make_device(16, 16, devtype=REF)
+def test_dsx_dsy_are_quad_differences(make_device):
+    dev = make_device(16, 16)
     # u runs 0 .. 1 over 16 pixels: d/dx = 1/16; v 0 .. 0.5: d/dy = 1/32; scaled by 8 into colour
     src = ("ps_2_x\ndef c0, 8, 8, 0, 1\ndcl t0.xy\ndsx r0, t0\ndsy r1, t0\nmov r2, c0.z\n"
            "mul r2.x, r0.x, c0.x\nmul r2.y, r1.y, c0.y\nmov r2.w, c0.w\nmov oC0, r2\n")
