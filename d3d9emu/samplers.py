@@ -153,18 +153,25 @@ def _samples_textures(program):
     return any(ins.opcode in _TEXTURE_OPS for ins in program.code)
 
 
-def check_hal_draw(device):
-    """The C device does not sample textures yet: a draw that would sample one raises instead
-    of drawing untextured (a fixed-function stage that reads a bound texture, or a shader
-    with a texture instruction)."""
+def sampling_reason(device):
+    """Why the next draw samples a texture (a phrase), or None: a shader with a sampling
+    instruction, or a fixed-function stage that reads its bound texture."""
     from .texstages import used_stages
     sh = device._shaders
     for program in (sh.vs.program if sh.vs is not None else None, sh.ps.program if sh.ps is not None else None):
         if program is not None and _samples_textures(program):
-            raise D3DError(lib.E_NOTIMPL, "the C device (D3DDEVTYPE_HAL) does not sample textures yet: this draw's "
-                           "shader samples one; draw it on D3DDEVTYPE_REF")
+            return "this draw's shader samples a texture"
     if sh.ps is None:
         for stage, reads in used_stages(device):
             if reads:
-                raise D3DError(lib.E_NOTIMPL, "the C device (D3DDEVTYPE_HAL) does not sample textures yet: texture "
-                               "stage %d reads the texture bound to it; draw it on D3DDEVTYPE_REF" % stage)
+                return "texture stage %d reads the texture bound to it" % stage
+    return None
+
+
+def check_hal_draw(device):
+    """The C device does not sample textures yet: a draw that would sample one raises instead
+    of drawing untextured."""
+    why = sampling_reason(device)
+    if why is not None:
+        raise D3DError(lib.E_NOTIMPL, "the C device (D3DDEVTYPE_HAL) does not sample textures yet: %s; draw it on "
+                       "D3DDEVTYPE_REF" % why)

@@ -2,6 +2,7 @@
 import numpy as np
 
 from .._ffi import ffi, lib
+from ..hresult import D3DError
 from .. import device as device_module
 from ..ref.fetch import Inputs, fetch_element
 from ..ref.pipeline import vertex_count
@@ -35,6 +36,11 @@ class _Recorder:
                            ("Clear", Count, pRects, Flags, int(Color) & 0xFFFFFFFF, Z, Stencil)]
 
     def draw(self, dev, desc):
+        from ..samplers import sampling_reason
+        why = sampling_reason(dev)
+        if why is not None:
+            # a scene keeps no textures: replayed, the draw would come out untextured
+            raise D3DError(lib.E_NOTIMPL, "d3d9emu.compare cannot capture textured draws yet: %s" % why)
         snap = self._state(dev)
         if snap is not None:
             self.items.append(_recorded_draw(snap, desc))

@@ -116,3 +116,21 @@ def test_save_dds_round_trips_every_level(dev, tmp_path):
         assert np.array_equal(a.raw(), b.raw())
         a.Release()
         b.Release()
+
+
+@pytest.mark.parametrize("ext,pil,exact", [("bmp", "BMP", True), ("tga", "TGA", True), ("jpg", "JPEG", False)])
+def test_rgb_files_become_x8r8g8b8(dev, tmp_path, ext, pil, exact):
+    rng = np.random.default_rng(7)
+    img = np.repeat(np.repeat(rng.integers(0, 256, (2, 2, 3), dtype=np.uint8), 4, axis=0), 4, axis=1)
+    if not exact:
+        img[...] = (200, 120, 40)                 # a flat colour: JPEG keeps it within a few steps
+    path = str(tmp_path / ("rgb." + ext))
+    Image.fromarray(img, "RGB").save(path, pil, **({"quality": 95} if pil == "JPEG" else {}))
+    tex = D3DXCreateTextureFromFile(dev, path)
+    assert tex.GetLevelDesc(0).Format == D3DFMT_X8R8G8B8 and tex.GetLevelCount() == 4
+    got = tex.GetSurfaceLevel(0).to_rgba()
+    assert (got[..., 3] == 255).all()
+    diff = np.abs(got[..., :3].astype(int) - img).max()
+    assert diff == 0 if exact else diff <= 4
+    info = D3DXGetImageInfoFromFile(path)
+    assert (info.Width, info.Height) == (8, 8)

@@ -198,3 +198,12 @@ def test_perspective_quads_give_each_pixel_its_own_level(make_device, mip):
             q = [math.floor(min(max(c, 0.0), 1.0) * 255.0 + 0.5) for c in want]
             assert np.abs(got[y, x].astype(int) - q).max() <= 1, (x, y, got[y, x], q)
     assert len(levels_seen) >= 3                      # the level really changes along the rows
+
+
+def test_compare_refuses_to_capture_textured_draws():
+    from d3d9emu.compare.capture import capture
+    dev = new_device(W, H, devtype=D3DDEVTYPE_REF)
+    tex, _ = random_texture(dev, (4, 4), 1, seed=2)
+    dev.SetTexture(0, tex)
+    with pytest.raises(D3DError, match="cannot capture textured draws"):
+        capture(lambda: draw_quad(dev, 0, 1, 0, 1), "textured")
