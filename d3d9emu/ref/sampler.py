@@ -20,8 +20,9 @@
 * **SRGBTEXTURE** converts the texels' rgb from sRGB to linear before filtering.
 
 ``sample(tex, states, uv, ddx, ddy, bias=None, lod=None)`` -> (m, 4) RGBA; uv, ddx, ddy are
-(m, 2) in normalised coordinates; ``lod`` (texldl) replaces the derivatives' level. Only 2D
-textures are sampled here (cube maps raise, see ``check_texture``).
+(m, 2) in normalised coordinates; ``lod`` (texldl) replaces the derivatives' level.
+``sample_cube`` samples cube maps (the face of the direction's major axis, CLAMP on the face,
+no filtering across faces); ``sample_any`` either, by the texture's type.
 """
 import numpy as np
 
@@ -32,23 +33,24 @@ from .state import color_from_dword, dword_to_float
 R = lib
 
 
-def check_texture(tex, where):
-    """Raise a clear D3DError for a texture the reference sampler cannot sample."""
+def is_cube(tex):
     from ..texture import IDirect3DCubeTexture9
-    if isinstance(tex, IDirect3DCubeTexture9):
-        raise D3DError(R.E_NOTIMPL, "%s: sampling a cube texture is not implemented yet (d3d9emu samples 2D "
-                       "textures)" % where)
+    return isinstance(tex, IDirect3DCubeTexture9)
 
 
-def levels_of(tex):
-    """The float64 RGBA levels of a texture (decoded once per change, cached on it)."""
+def levels_of(tex, face=0):
+    """The float64 RGBA levels of a texture (of one cube face), decoded once per change and
+    cached on it."""
     cached = getattr(tex, "_ref_levels", None)
-    serial = tex.serial
-    if cached is None or cached[0] != serial or tex._stale_mips:
-        surfaces = tex.sampling_levels()
-        cached = (tex.serial, [s.to_float() for s in surfaces])
+    if cached is None or cached[0] != tex.serial or tex._stale_mips:
+        if tex._stale_mips:
+            tex.sampling_levels()
+        cached = (tex.serial, {})
         tex._ref_levels = cached
-    return cached[1]
+    faces = cached[1]
+    if face not in faces:
+        faces[face] = [s.to_float() for s in tex.sampling_levels(face)]
+    return faces[face]
 
 
 def address(mode, i, size):
@@ -73,12 +75,14 @@ def address(mode, i, size):
 
 
 class _Sampler:
-    def __init__(self, tex, states):
-        self.levels = levels_of(tex)
+    def __init__(self, tex, states, face=0):
+        self.levels = levels_of(tex, face)
         self.srgb = bool(states[R.D3DSAMP_SRGBTEXTURE])
         if self.srgb:
             self.levels = [_srgb_to_linear(a) for a in self.levels]
         self.au, self.av = int(states[R.D3DSAMP_ADDRESSU]), int(states[R.D3DSAMP_ADDRESSV])
+        if is_cube(tex):
+            self.au = self.av = R.D3DTADDRESS_CLAMP          # a cube face's texels end at its edges
         self.border = color_from_dword(int(states[R.D3DSAMP_BORDERCOLOR]))
         self.mag = int(states[R.D3DSAMP_MAGFILTER])
         self.min = int(states[R.D3DSAMP_MINFILTER])
@@ -208,3 +212,66 @@ def sample(tex, states, uv, ddx, ddy, bias=None, lod=None):
     (indexable by state number)."""
     return _Sampler(tex, states).sample(np.asarray(uv, np.float64), np.asarray(ddx, np.float64),
                                         np.asarray(ddy, np.float64), bias, lod)
+
+
+# D3D9's cube faces (the docs' cubic environment mapping; the same equations as GL's, with v
+# growing down the face as texture rows do): for the major axis, (sc, tc) and the face
+_CUBE = {  # axis, sign -> face, (component, sign) of sc, (component, sign) of tc
+    (0, 1): (R.D3DCUBEMAP_FACE_POSITIVE_X, (2, -1), (1, -1)),
+    (0, -1): (R.D3DCUBEMAP_FACE_NEGATIVE_X, (2, 1), (1, -1)),
+    (1, 1): (R.D3DCUBEMAP_FACE_POSITIVE_Y, (0, 1), (2, 1)),
+    (1, -1): (R.D3DCUBEMAP_FACE_NEGATIVE_Y, (0, 1), (2, -1)),
+    (2, 1): (R.D3DCUBEMAP_FACE_POSITIVE_Z, (0, 1), (1, -1)),
+    (2, -1): (R.D3DCUBEMAP_FACE_NEGATIVE_Z, (0, -1), (1, -1)),
+}
+
+
+def cube_face(xyz):
+    """(face (m,), axis (m,), sign (m,)) of direction vectors: the largest |component| (x
+    before y before z on ties)."""
+    a = np.abs(xyz)
+    axis = np.where((a[:, 0] >= a[:, 1]) & (a[:, 0] >= a[:, 2]), 0, np.where(a[:, 1] >= a[:, 2], 1, 2))
+    sign = np.where(xyz[np.arange(len(xyz)), axis] >= 0, 1, -1)
+    face = np.array([_CUBE[(int(x), int(s))][0] for x, s in zip(axis, sign)], np.int64)
+    return face, axis, sign
+
+
+def cube_uv(xyz, axis, sign):
+    """Face coordinates (m, 2) of directions on given faces: ((sc / |ma| + 1) / 2, (tc / |ma|
+    + 1) / 2)."""
+    out = np.empty((len(xyz), 2))
+    idx = np.arange(len(xyz))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ma = np.abs(xyz[idx, axis])
+        for (ax, sg), (_, (sc, ss), (tc, ts)) in _CUBE.items():
+            sel = (axis == ax) & (sign == sg)
+            if sel.any():
+                out[sel, 0] = (ss * xyz[sel, sc] / ma[sel] + 1.0) / 2.0
+                out[sel, 1] = (ts * xyz[sel, tc] / ma[sel] + 1.0) / 2.0
+    return out
+
+
+def sample_cube(tex, states, xyz, dxyz, dyxyz, bias=None, lod=None):
+    """Sample a cube texture at directions xyz (m, 3): the face of the major axis, its face
+    coordinates, derivatives as the differences of the neighbours' directions projected on
+    the same face, then the face as a 2D texture with CLAMP addressing."""
+    xyz = np.asarray(xyz, np.float64)[:, :3]
+    face, axis, sign = cube_face(xyz)
+    uv = cube_uv(xyz, axis, sign)
+    ddx = cube_uv(xyz + np.asarray(dxyz, np.float64)[:, :3], axis, sign) - uv
+    ddy = cube_uv(xyz + np.asarray(dyxyz, np.float64)[:, :3], axis, sign) - uv
+    out = np.zeros((len(xyz), 4))
+    for f in np.unique(face):
+        sel = face == f
+        out[sel] = _Sampler(tex, states, int(f)).sample(uv[sel], ddx[sel], ddy[sel],
+                                                        None if bias is None else np.asarray(bias)[sel],
+                                                        None if lod is None else np.asarray(lod)[sel])
+    return out
+
+
+def sample_any(tex, states, coord, ddx, ddy, bias=None, lod=None):
+    """A 2D texture at coord[:, :2] or a cube texture at the direction coord[:, :3]
+    (derivatives with as many components)."""
+    if is_cube(tex):
+        return sample_cube(tex, states, coord, ddx, ddy, bias, lod)
+    return sample(tex, states, np.asarray(coord)[:, :2], np.asarray(ddx)[:, :2], np.asarray(ddy)[:, :2], bias, lod)

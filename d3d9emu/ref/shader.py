@@ -631,19 +631,19 @@ class _Run:
             coord = self.read(ins.srcs[0], ins)
             index = ins.srcs[1].index
         if op == R.D3DSIO_TEXLDL:
-            return self.sample(index, coord[:, :2], self.zeros()[:, :2], self.zeros()[:, :2], lod=coord[:, 3])
+            return self.sample(index, coord[:, :3], self.zeros()[:, :3], self.zeros()[:, :3], lod=coord[:, 3])
         if op == R.D3DSIO_TEXLDD:
             ddx, ddy = self.read(ins.srcs[2], ins), self.read(ins.srcs[3], ins)
-            return self.sample(index, coord[:, :2], ddx[:, :2], ddy[:, :2])
+            return self.sample(index, coord[:, :3], ddx[:, :3], ddy[:, :3])
         bias = None
-        uv = coord[:, :2]
+        uv = coord[:, :3]
         if ins.texld_flags & R.D3DSI_TEXLD_PROJECT:
             with np.errstate(divide="ignore", invalid="ignore"):
                 uv = uv / coord[:, 3:4]
         elif ins.texld_flags & R.D3DSI_TEXLD_BIAS:
             bias = coord[:, 3]
-        ddx, ddy = self.derivatives(np.concatenate([uv, np.zeros((self.n, 2))], axis=1))
-        return self.sample(index, uv, ddx[:, :2], ddy[:, :2], bias)
+        ddx, ddy = self.derivatives(np.concatenate([uv, np.zeros((self.n, 1))], axis=1))
+        return self.sample(index, uv, ddx[:, :3], ddy[:, :3], bias)
 
     def texcoord_row(self, ins):
         """ps_1_x texm*/texdp3: dp3 of the texture coordinate of the destination stage with

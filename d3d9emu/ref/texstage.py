@@ -87,7 +87,6 @@ class TexturedStage:
             count, projected = 0, False
             if reads:
                 tex = device._samplers.textures[k]
-                sampler.check_texture(tex, "texture stage %d" % k)
                 coords, count, projected = self._coordinates(device, desc, first, n, k, row)
                 col = sum(c.shape[1] for c in columns)
                 columns.append(coords)
@@ -159,21 +158,23 @@ class TexturedStage:
         return self.ff.vertex_colors()
 
     def _uv(self, st, vary):
-        tc = vary[..., st.col:st.col + 4]
+        """The coordinates sampled: (u, v) for a 2D texture, the direction (x, y, z) for a
+        cube map; PROJECTED divides them by component n."""
+        tc = vary[..., st.col:st.col + 3]
         if st.projected:
-            q = tc[..., st.count - 1:st.count]
+            q = vary[..., st.col + st.count - 1:st.col + st.count]
             with np.errstate(divide="ignore", invalid="ignore"):
-                return tc[..., :2] / q
-        return tc[..., :2]
+                return tc / q
+        return tc
 
     def _sample(self, st, x, y, vary, quad):
         uv = self._uv(st, vary)
-        quv = self._uv(st, quad)                                  # (m, 4, 2)
+        quv = self._uv(st, quad)                                  # (m, 4, 3)
         r, c = (y & 1), (x & 1)
         idx = np.arange(len(x))
         ddx = quv[idx, 2 * r + 1] - quv[idx, 2 * r]
         ddy = quv[idx, 2 + c] - quv[idx, c]
-        return sampler.sample(st.tex, st.samp, uv, ddx, ddy)
+        return sampler.sample_any(st.tex, st.samp, uv, ddx, ddy)
 
     def run_pixel(self, x, y, vary, quad):
         diffuse, specular = self.ff.colors(vary[:, :self.k0])

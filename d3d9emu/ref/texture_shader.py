@@ -35,6 +35,8 @@ class ShaderTextures:
         self.offset = 17 if vertex else 0            # samplers.slot of D3DVERTEXTEXTURESAMPLER0
 
     def sample(self, index, uv, ddx, ddy, bias=None, lod=None):
+        """uv, ddx, ddy: (n, 3) - a 2D texture reads the first two components, a cube map the
+        direction."""
         slot = self.offset + int(index)
         b = self.device._samplers
         tex = b.textures[slot] if slot < len(b.textures) else None
@@ -43,8 +45,7 @@ class ShaderTextures:
             out = np.zeros((m, 4))
             out[:, 3] = 1.0
             return out
-        sampler.check_texture(tex, "sampler s%d" % index)
-        return sampler.sample(tex, b.states[slot], uv, ddx, ddy, bias, lod)
+        return sampler.sample_any(tex, b.states[slot], uv, ddx, ddy, bias, lod)
 
 
 def quad_dx(val):

@@ -271,3 +271,77 @@ def test_dsx_dsy_are_quad_differences(make_device):
            "mul r2.x, r0.x, c0.x\nmul r2.y, r1.y, c0.y\nmov r2.w, c0.w\nmov oC0, r2\n")
     img = draw_shader(dev, src, uv=(0, 1, 0, 0.5))
     assert tuple(img[7, 9][:3]) == (128, 64, 0)
+
+
+FACE_COLOURS = [0xFFFF0000, 0xFF00FF00, 0xFF0000FF, 0xFFFFFF00, 0xFF00FFFF, 0xFFFF00FF]
+
+
+def cube_texture(dev):
+    """A 2x2-texel cube map: every face a solid colour but its texel (0, 1) (left column,
+    bottom row), which is white."""
+    cube = dev.CreateCubeTexture(2, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, None)
+    for face, c in enumerate(FACE_COLOURS):
+        lr = cube.LockRect(face, 0, None, 0)
+        px = lr.pBits[:2, :8].view(np.uint32)
+        px[...] = c
+        px[1, 0] = 0xFFFFFFFF
+        cube.UnlockRect(face, 0)
+    dev.SetTexture(0, cube)
+    return cube
+
+
+# direction -> (face, white?): faces by the major axis; on +X the direction (1, -0.5, 0.5) has
+# sc = -z, tc = -y, so u = 0.25, v = 0.75: texel (0, 1) - the D3D9 / GL face table (Wine maps
+# D3DCUBEMAP_FACES one to one onto GL's faces)
+CUBE_PROBES = [((1, 0.1, 0.2), 0, False), ((1, -0.5, 0.5), 0, True), ((-1, 0.1, -0.2), 1, False),
+               ((0.1, 1, 0.2), 2, False), ((-0.5, 1, 0.5), 2, True), ((0.2, -1, 0.1), 3, False),
+               ((0.1, 0.2, 1), 4, False), ((-0.5, -0.5, 1), 4, True), ((-0.1, 0.2, -1), 5, False),
+               ((0.5, -0.5, -1), 5, True)]
+
+
+@pytest.mark.parametrize("direction,face,white", CUBE_PROBES)
+def test_cube_maps_pick_the_major_axis_face(make_device, direction, face, white):
+    dev = make_device(4, 4)
+    cube_texture(dev)
+    dt = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rhw", "<f4"), ("s", "<f4"), ("t", "<f4"),
+                   ("r", "<f4")])
+    v = np.zeros(4, dt)
+    v["x"], v["y"] = [-0.5, 3.5, -0.5, 3.5], [-0.5, -0.5, 3.5, 3.5]
+    v["z"], v["rhw"] = 0.5, 1.0
+    v["s"], v["t"], v["r"] = direction
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_TEX1 | D3DFVF_TEXCOORDSIZE3(0))
+    dev.SetTextureStageState(0, D3DTSS_COLOROP, D3DTOP_SELECTARG1)
+    dev.SetSamplerState(0, D3DSAMP_ADDRESSU, D3DTADDRESS_WRAP)      # cube faces clamp whatever it says
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0, 1.0, 0)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, v, dt.itemsize)
+    want = 0xFFFFFF if white else FACE_COLOURS[face] & 0xFFFFFF
+    assert rgb(dev, 1, 2) == want
+
+
+def test_texld_of_a_cube_sampler(make_device):
+    dev = make_device(4, 4)
+    cube_texture(dev)
+    src = "ps_2_0\ndef c0, -1, 0.1, 0.2, 0\ndcl_cube s0\ntexld r0, c0, s0\nmov oC0, r0\n"
+    draw_shader(dev, src, w=4, h=4)
+    assert rgb(dev, 2, 2) == FACE_COLOURS[1] & 0xFFFFFF
+
+
+@pytest.mark.parametrize("normal,face", [((0, 0, -1), 5), ((-0.6, 0.2, -0.77), 1)])
+def test_reflection_vector_coordinates_look_up_the_cube(make_device, normal, face):
+    """TCI_CAMERASPACEREFLECTIONVECTOR without a local viewer: r = u - 2 (n.u) n with u =
+    (0, 0, 1). A normal facing the camera reflects back to -Z; (-0.6, 0.2, -0.77) gives r =
+    (-0.924, 0.308, -0.186): -X, at face coordinates (0.40, 0.33)."""
+    dev = make_device(8, 8)
+    cube_texture(dev)
+    dt = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("nx", "<f4"), ("ny", "<f4"), ("nz", "<f4")])
+    v = np.zeros(4, dt)
+    v["x"], v["y"], v["z"] = [-1, 1, -1, 1], [1, 1, -1, -1], 0.5
+    v["nx"], v["ny"], v["nz"] = normal
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_NORMAL)
+    dev.SetRenderState(D3DRS_LIGHTING, FALSE)
+    dev.SetRenderState(D3DRS_LOCALVIEWER, FALSE)
+    dev.SetTextureStageState(0, D3DTSS_TEXCOORDINDEX, D3DTSS_TCI_CAMERASPACEREFLECTIONVECTOR)
+    dev.SetTextureStageState(0, D3DTSS_COLOROP, D3DTOP_SELECTARG1)
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0, 1.0, 0)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, v, dt.itemsize)
+    assert rgb(dev, 4, 4) == FACE_COLOURS[face] & 0xFFFFFF
