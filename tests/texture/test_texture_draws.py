@@ -345,3 +345,30 @@ def test_reflection_vector_coordinates_look_up_the_cube(make_device, normal, fac
     dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0, 1.0, 0)
     dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, v, dt.itemsize)
     assert rgb(dev, 4, 4) == FACE_COLOURS[face] & 0xFFFFFF
+
+
+def test_render_to_texture_then_sample_it(make_device):
+    """A D3DUSAGE_RENDERTARGET texture's level as the render target: what a Clear and a draw
+    leave there is what the next draw samples (the texture is marked changed by both)."""
+    dev = make_device(8, 8)
+    rt = dev.CreateTexture(4, 4, 1, D3DUSAGE_RENDERTARGET, D3DFMT_A8R8G8B8, D3DPOOL_DEFAULT, None)
+    level = rt.GetSurfaceLevel(0)
+    back = dev.GetRenderTarget(0)
+    dev.SetRenderTarget(0, level)
+    dev.Clear(0, None, D3DCLEAR_TARGET, 0xFF336699, 1.0, 0)
+    dev.SetTexture(0, rt)
+    dev.SetRenderTarget(0, back)
+    img = draw_tl(dev, tl_quad(8, 8))
+    assert rgb(dev, 2, 5) == 0x336699
+    dev.SetTexture(0, None)
+    dev.SetRenderTarget(0, level)
+    dev.SetRenderState(D3DRS_ZENABLE, D3DZB_FALSE)
+    tri = tl_quad(4, 4, diffuse=0xFFC08040)
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE | D3DFVF_SPECULAR | D3DFVF_TEX1)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, tri, TL.itemsize)            # fills the texture
+    dev.SetRenderTarget(0, back)
+    dev.SetTexture(0, rt)
+    img = draw_tl(dev, tl_quad(8, 8))
+    assert rgb(dev, 2, 5) == 0xC08040 and tuple(img[7, 7][:3]) == (0xC0, 0x80, 0x40)
+    level.Release()
+    back.Release()
