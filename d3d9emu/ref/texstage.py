@@ -9,10 +9,11 @@ four columns of texture coordinates per such stage, and each fragment's colour i
    TEXCOORDn element (a missing one reads (0, 0, 0, 1)); its D3DTSS_TCI_* mode may generate
    them instead from the camera-space normal, position or reflection vector
    r = u - 2 (n . u) n (u the unit vector from the eye to the vertex with
-   D3DRS_LOCALVIEWER, else (0, 0, 1)). With D3DTSS_TEXTURETRANSFORMFLAGS COUNTn the vector -
+   D3DRS_LOCALVIEWER, else (0, 0, 1)). With D3DTSS_TEXTURETRANSFORMFLAGS COUNT2..4 the vector -
    its c components, then 1, then 0s (so a 2D coordinate's translation is the matrix's
-   third row, as D3D9 defines it) - is multiplied by D3DTS_TEXTUREn. With PROJECTED, u and v
-   are divided by component n per pixel, after interpolation.
+   third row, as D3D9 defines it) - is multiplied by D3DTS_TEXTUREn; COUNT1 and
+   pre-transformed vertices are not transformed. With PROJECTED, the coordinates are divided
+   by component n per pixel, after interpolation.
 2. **Sampling** (per pixel): d3d9emu.ref.sampler with the stage's sampler states; the level of
    detail from the 2x2 quad's differences of the coordinates (raster.Fragments.quad).
 3. **The cascade**: CURRENT starts as the diffuse colour, TEMP as 0; each stage computes its
@@ -139,7 +140,10 @@ class TexturedStage:
         flags = row[R.D3DTSS_TEXTURETRANSFORMFLAGS]
         count = flags & ~R.D3DTTFF_PROJECTED
         projected = bool(flags & R.D3DTTFF_PROJECTED) and count > 1
-        if count:
+        # COUNT1 and pre-transformed vertices leave the coordinates alone (Wine visual.c
+        # texture_transform_flags_test, on Windows: a zero matrix with COUNT1 still samples the
+        # vertex's (u, v), and so do XYZRHW vertices with COUNT2)
+        if count > 1 and not self.state.pretransformed:
             vec = np.zeros((n, 4))
             vec[:, :comps] = tc[:, :comps]
             if comps < 4:

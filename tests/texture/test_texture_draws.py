@@ -168,14 +168,17 @@ def test_texture_transform_translates_2d_coordinates_with_the_third_row(make_dev
     dev.SetTexture(0, tex)
     m = D3DXMATRIX()
     D3DXMatrixIdentity(m)
-    m._31 = 0.5                                                     # u + 0.5: left half green
+    m._31 = 0.5                                                     # u + 0.5: the green texel
     dev.SetTransform(D3DTS_TEXTURE0, m)
-    dev.SetTextureStageState(0, D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_COUNT2)
-    img = draw_tl(dev, tl_quad(8, 8, uv=(0, 0.5, 0, 1)))           # u 0..0.5 -> 0.5..1
-    assert tuple(img[4, 2][:3]) == (0, 255, 0)
-    dev.SetTextureStageState(0, D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_DISABLE)
-    img = draw_tl(dev, tl_quad(8, 8, uv=(0, 0.5, 0, 1)))
-    assert tuple(img[4, 2][:3]) == (255, 0, 0)
+    dev.SetRenderState(D3DRS_LIGHTING, FALSE)
+    dev.SetFVF(D3DFVF_XYZ | D3DFVF_TEX1)
+    q = quad_xyz(-1, -1, 1, 1)
+    q["u"] = [0, 0, 0.5, 0.5]                                       # u 0..0.5 (-> 0.5..1)
+    for flags, want in ((D3DTTFF_COUNT2, (0, 255, 0)), (D3DTTFF_DISABLE, (255, 0, 0))):
+        dev.SetTextureStageState(0, D3DTSS_TEXTURETRANSFORMFLAGS, flags)
+        dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0, 1.0, 0)
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, q, XYZ_TEX.itemsize)
+        assert tuple(frame(dev)[4, 2][:3]) == want
 
 
 def test_projected_coordinates_divide_per_pixel(make_device):
@@ -372,3 +375,66 @@ def test_render_to_texture_then_sample_it(make_device):
     assert rgb(dev, 2, 5) == 0xC08040 and tuple(img[7, 7][:3]) == (0xC0, 0x80, 0x40)
     level.Release()
     back.Release()
+
+
+def test_texture_transform_flags_wine_visual(make_device):
+    """Wine visual.c texture_transform_flags_test (Windows values), on a 64x64 gradient (red =
+    y / 64, green = x / 64 as Wine fills it, CLAMP, point sampling) and a smaller device: each
+    quad's colour tells which texel its (u, v) became."""
+    dev = make_device(64, 48, D3DFMT_X8R8G8B8)
+    size = 64
+    tex = dev.CreateTexture(size, size, 1, 0, D3DFMT_X8R8G8B8, D3DPOOL_MANAGED, None)
+    lr = tex.LockRect(0, None, 0)
+    y, x = np.mgrid[0:size, 0:size]
+    r, g = (y * 255.0 / size).astype(np.uint32), (x * 255.0 / size).astype(np.uint32)
+    lr.pBits[:size, :4 * size].view(np.uint32)[...] = 0xFF000000 | r << 16 | g << 8
+    tex.UnlockRect(0)
+    dev.SetTexture(0, tex)
+    for s, val in ((D3DSAMP_ADDRESSU, D3DTADDRESS_CLAMP), (D3DSAMP_ADDRESSV, D3DTADDRESS_CLAMP)):
+        dev.SetSamplerState(0, s, val)
+    dev.SetRenderState(D3DRS_LIGHTING, FALSE)
+
+    def texel(u, v):                         # the colour of the texel (u, v) samples
+        i, j = min(int(u * size), size - 1), min(int(v * size), size - 1)
+        return (int(j * 255.0 / size) << 16) | (int(i * 255.0 / size) << 8)
+
+    def quad(x0, y0, x1, y1, u, v):
+        q = np.zeros(4, XYZ_TEX)
+        q["x"], q["y"], q["z"], q["u"], q["v"] = [x0, x0, x1, x1], [y0, y1, y0, y1], 0.1, u, v
+        return q
+
+    def matrix(**entries):
+        m = D3DXMATRIX()
+        for k, val in entries.items():
+            setattr(m, k, val)
+        return m
+
+    def draw(q, flags, m):
+        dev.SetTransform(D3DTS_TEXTURE0, m)
+        dev.SetTextureStageState(0, D3DTSS_TEXTURETRANSFORMFLAGS, flags)
+        dev.SetFVF(D3DFVF_XYZ | D3DFVF_TEX1)
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, q, XYZ_TEX.itemsize)
+
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF0000FF, 1.0, 0)
+    draw(quad(-1, -1, 0, 0, 1, 1), D3DTTFF_DISABLE, matrix())             # the matrix is ignored
+    draw(quad(-1, 0, 0, 1, 1, 1), D3DTTFF_COUNT2, matrix())               # zero matrix: (0, 0)
+    draw(quad(0, 0, 1, 1, 0.5, 0.5), D3DTTFF_COUNT4, matrix(_31=1.0, _42=1.0))   # (u, v, 1, 0) -> (1, 0)
+    tl = np.zeros(4, np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rhw", "<f4"), ("u", "<f4"),
+                               ("v", "<f4")]))
+    tl["x"], tl["y"], tl["z"], tl["rhw"], tl["u"], tl["v"] = [32, 32, 64, 64], [48, 24, 48, 24], 0.1, 1.0, 0.0, 1.0
+    dev.SetTransform(D3DTS_TEXTURE0, matrix())
+    dev.SetFVF(D3DFVF_XYZRHW | D3DFVF_TEX1)                                # XYZRHW: not transformed
+    dev.SetTextureStageState(0, D3DTSS_TEXTURETRANSFORMFLAGS, D3DTTFF_COUNT2)
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLESTRIP, 2, tl, tl.dtype.itemsize)
+    assert [rgb(dev, *p) for p in ((16, 36), (16, 12), (48, 12), (48, 36))] == [
+        texel(1, 1), 0x000000, texel(1, 0), texel(0, 1)]
+    # Windows: FFFF00 (FEFE00), 000000, 00FF00 (00FE00), FF0000 with a 4096-texel gradient
+
+    dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFF0000FF, 1.0, 0)
+    draw(quad(-1, -1, 0, 0, 0.8, 0.2), D3DTTFF_COUNT2, matrix(_32=1.0))   # (u, v, 1, 0) -> (0, 1)
+    draw(quad(0, -1, 1, 0, 0.8, 0.2), D3DTTFF_COUNT1, matrix(_32=1.0))    # COUNT1: (u, v) as given
+    draw(quad(-1, 0, 0, 1, 0.5, 1.0), D3DTTFF_COUNT2, matrix())
+    draw(quad(0, 0, 1, 1, 0.5, 1.0), D3DTTFF_COUNT1, matrix())
+    assert [rgb(dev, *p) for p in ((16, 36), (16, 12), (48, 12), (48, 36))] == [
+        texel(0, 1), 0x000000, texel(0.5, 1.0), texel(0.8, 0.2)]
+    # Windows: FF0000, 000000, FF8000 (FE7F00), 33CC00
