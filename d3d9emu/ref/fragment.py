@@ -145,7 +145,8 @@ class FragmentQueue:
             frags = frags.select(inside)
         if len(frags):
             self.parts.append(frags)
-            self.held += len(frags)
+            # fragments carrying their quads hold four times the varyings: flush them sooner
+            self.held += len(frags) * (4 if frags.quad is not None else 1)
             if self.held >= self.LIMIT:
                 self.flush()
         return len(frags)
