@@ -402,21 +402,27 @@ FX_DIR = os.path.join(os.path.dirname(HERE), "samples", "fx")
 
 
 def scene_fx_compile(repeats):
-    """D3DXCreateEffectFromFile of the lecture's three effects (every pass's shaders compiled;
-    nothing cached between creations): the first creation in the process and the median."""
+    """D3DXCreateEffectFromFile of the lecture's three effects (parse, analyse, compile every
+    pass's shaders): the first creation in the process, the median uncached (the compile
+    cache emptied before each, target 100 ms) and the median of creations the cache serves
+    (cached_ms: preprocessing and building the effect)."""
     import time
+    from d3d9emu.hlsl import api
     dev = make_device(64, 64)
     out = []
     for name in ("pointlight", "spotlight", "phong"):
-        times = []
+        path = os.path.join(FX_DIR, name + ".fx")
+        times, cached = [], []
         for _ in range(max(repeats, 3)):
-            t0 = time.perf_counter()
-            fx, _ = D3DXCreateEffectFromFile(dev, os.path.join(FX_DIR, name + ".fx"), None, None, D3DXSHADER_DEBUG,
-                                             None)
-            times.append(time.perf_counter() - t0)
-            fx.Release()
+            api.clear_cache()
+            for into in (times, cached):
+                t0 = time.perf_counter()
+                fx, _ = D3DXCreateEffectFromFile(dev, path, None, None, D3DXSHADER_DEBUG, None)
+                into.append(time.perf_counter() - t0)
+                fx.Release()
         out.append({"scene": "fx_compile", "effect": name + ".fx", "first_ms": round(times[0] * 1e3, 2),
-                    "median_ms": round(sorted(times)[len(times) // 2] * 1e3, 2)})
+                    "median_ms": round(sorted(times)[len(times) // 2] * 1e3, 2),
+                    "cached_ms": round(sorted(cached)[len(cached) // 2] * 1e3, 2)})
     return out
 
 

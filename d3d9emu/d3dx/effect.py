@@ -523,7 +523,8 @@ class ID3DXEffect(Unknown):
         key = (c.entry, c.profile.lower(), tuple(_args_text(a) for a in c.args))
         sh = self._compiled.get(key)
         if sh is None:
-            sh = hlsl_api.compile_entry(self._front, c.entry, c.profile, self._flags, c.args, c.entry_loc)
+            sh = hlsl_api.compile_entry(self._front, c.entry, c.profile, self._flags, c.args, c.entry_loc,
+                                        args_key=key[2])
             if sh is None:
                 return False
             self._compiled[key] = sh

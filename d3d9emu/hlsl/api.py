@@ -7,10 +7,13 @@
 
 The front end (`parse_source`) and one entry point's code generation (`compile_entry`) are
 separate so the effect runtime compiles each `compile vs_2_0 F()` of its passes from one parse.
-Results are cached by (source, defines, flags, entry, profile) when no include handler is given.
+Both are cached: a front end by its preprocessed tokens (with their positions) and the flags,
+so an #include whose file changed is parsed anew; an entry point's code by the front end, entry,
+profile, flags and compile arguments. A hit replays the diagnostics the first run reported.
 """
 import os
 import struct
+from collections import OrderedDict
 
 import numpy as np
 
@@ -62,14 +65,53 @@ class CompiledShader:
         self.profile = profile
 
 
+_FRONTS = OrderedDict()         # preprocessed key -> (module, pragmas, diagnostics after preprocessing)
+_ENTRIES = OrderedDict()        # (front key, entry, profile, flags, args) -> (CompiledShader, diagnostics)
+_CACHE_SIZE = 64
+
+
+def clear_cache():
+    """Forget every cached front end and compiled entry point."""
+    _FRONTS.clear()
+    _ENTRIES.clear()
+
+
+def _remember(cache, key, value):
+    cache[key] = value
+    cache.move_to_end(key)
+    while len(cache) > _CACHE_SIZE:
+        cache.popitem(last=False)
+
+
+def _front_key(pp, flags, diags):
+    return (int(flags), tuple(sorted(pp.pragmas.items())), tuple(sorted(diags.disabled_warnings)),
+            tuple((t.kind, t.text, t.space, t.loc.file, t.loc.line, t.loc.col, t.loc.end) for t in pp.tokens))
+
+
 def parse_source(source, filename="memory", pDefines=None, pInclude=None, flags=0):
-    """Preprocess, parse and analyse; returns a FrontEnd (check `.diags.has_errors()`)."""
+    """Preprocess, parse and analyse; returns a FrontEnd (check `.diags.has_errors()`).
+    The preprocessor always runs (it reads the includes); parsing and analysis are cached by
+    its output. Front ends with errors are not cached."""
     diags = Diagnostics()
     pp = preprocess(source, filename, pDefines, pInclude, diags)
+    key = _front_key(pp, flags, diags)
+    hit = _FRONTS.get(key)
+    if hit is not None:
+        module, pragmas, items = hit
+        _FRONTS.move_to_end(key)
+        diags.items.extend(items)
+        front = FrontEnd(module, diags, pragmas, flags)
+        front.key = key
+        return front
+    start = len(diags.items)
     toks = lex(pp.tokens, diags)
     program = parse(toks, diags)
     module = analyze(program, diags, flags)
-    return FrontEnd(module, diags, pp.pragmas, flags)
+    front = FrontEnd(module, diags, pp.pragmas, flags)
+    front.key = key
+    if not diags.has_errors():
+        _remember(_FRONTS, key, (module, pp.pragmas, list(diags.items[start:])))
+    return front
 
 
 def _row_major(front, flags):
@@ -80,8 +122,27 @@ def _row_major(front, flags):
     return front.pragmas.get("pack_matrix") == "row_major"
 
 
-def compile_entry(front, entry, profile, flags=0, args=(), loc=None):
-    """Code for one entry point; returns a CompiledShader, or None with errors in front.diags."""
+def compile_entry(front, entry, profile, flags=0, args=(), loc=None, args_key=None):
+    """Code for one entry point; returns a CompiledShader, or None with errors in front.diags.
+    Cached when the front end is (parse_source's) and the compile arguments are none or
+    `args_key` names them (the effect passes their source text); a CompiledShader is shared
+    by every user of the cache and must not be changed."""
+    key = None
+    if getattr(front, "key", None) is not None and (not args or args_key is not None):
+        key = (front.key, entry, profile, int(flags), args_key if args else ())
+        hit = _ENTRIES.get(key)
+        if hit is not None:
+            _ENTRIES.move_to_end(key)
+            front.diags.items.extend(d for d in hit[1] if d not in front.diags.items)
+            return hit[0]
+    start = len(front.diags.items)
+    shader = _compile_entry(front, entry, profile, flags, args, loc)
+    if key is not None and shader is not None and not front.diags.has_errors():
+        _remember(_ENTRIES, key, (shader, list(front.diags.items[start:])))
+    return shader
+
+
+def _compile_entry(front, entry, profile, flags, args, loc):
     diags = front.diags
     profile = profile.lower() if isinstance(profile, str) else profile
     if isinstance(entry, bytes):
@@ -196,7 +257,6 @@ def _place(regs, t, vals, reg, rm):
 
 
 # ---- D3DXCompileShader ------------------------------------------------------------------------
-_CACHE = {}
 
 
 def _source_text(pSrcData, SrcDataLen):
@@ -212,22 +272,11 @@ def _source_text(pSrcData, SrcDataLen):
 
 
 def _compile(data, filename, pDefines, pInclude, pFunctionName, pProfile, Flags):
-    key = None
-    if pInclude is None:
-        key = (data, filename, tuple(_define_list(pDefines)), pFunctionName, pProfile, Flags)
-        hit = _CACHE.get(key)
-        if hit is not None:
-            return hit
     front = parse_source(data, filename, pDefines, pInclude, Flags)
     shader = None
     if not front.diags.has_errors():
         shader = compile_entry(front, pFunctionName, pProfile, Flags)
-    result = (shader, front.diags.text(), front.diags.has_errors() or shader is None)
-    if key is not None:
-        if len(_CACHE) > 256:
-            _CACHE.clear()
-        _CACHE[key] = result
-    return result
+    return (shader, front.diags.text(), front.diags.has_errors() or shader is None)
 
 
 def _finish(result):

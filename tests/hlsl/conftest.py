@@ -19,4 +19,4 @@ def _validated_compile_entry(*args, **kwargs):
 @pytest.fixture(autouse=True)
 def validate_every_shader(monkeypatch):
     monkeypatch.setattr(api, "compile_entry", _validated_compile_entry)
-    api._CACHE.clear()
+    api.clear_cache()

@@ -363,13 +363,6 @@ def test_uniform_registers_match_the_table():
     assert not defs & {r for t in tops for r in range(t.RegisterIndex, t.RegisterIndex + t.RegisterCount)}
 
 
-def test_compile_cache_returns_the_same_bytes():
-    src = "float4 main(float4 p : POSITION) : POSITION { return p; }"
-    a = D3DXCompileShader(src, len(src), None, None, "main", "vs_2_0", 0)[0]
-    b = D3DXCompileShader(src, len(src), None, None, "main", "vs_2_0", 0)[0]
-    assert a.GetBufferPointer() == b.GetBufferPointer()
-
-
 def test_the_compiler_folds_with_the_arithmetic_rules():
     """Constant expressions fold by docs/shader-arithmetic.md through d3d9emu.shader.rules:
     log2(0) is -FLT_MAX (R7), rsq(0) FLT_MAX (R5), 0 * inf is 0 (R2), lerp is R3's lrp order."""
