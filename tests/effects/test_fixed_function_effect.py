@@ -20,6 +20,7 @@ import sys
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from d3d9emu import D3DDEVTYPE_REF
 from d3d9emu.testing.plugin import shaders_ref_only
@@ -38,11 +39,16 @@ def test_fixed_function_equation_as_an_effect_draws_the_fixed_function_frame(dev
     effect_frame = demo.main(["--out", ""] + ref)[..., :3].astype(np.int64)
     outside_text = np.ones(effect_frame.shape[:2], bool)
     outside_text[:90, :260] = False
-    for flags in (["--ref"], []):                  # fixed function on REF and on the C device
+    # fixed function on the test's device and on the C device (the REF frame of fixed
+    # function against the C device's is tests/ref's business)
+    for flags in sorted({tuple(ref), ()}):
         ff = render_sample("point_light_grid", "--shade", "gouraud", *flags)[..., :3].astype(np.int64)
         diff = np.abs(effect_frame - ff).max(-1)[outside_text]
         assert diff.max() <= 1, (flags, diff.max())
         assert (diff == 1).mean() < 0.001, (flags, (diff == 1).sum())
-    # and it is not the lecture's effect: pointlight.fx's (R.V)^16 glare differs a lot
-    lecture = render_sample("point_light_demo", *ref)[..., :3].astype(np.int64)
+    # and it is not the lecture's effect: pointlight.fx's (R.V)^16 glare differs a lot (its
+    # frame is the golden image tests/golden/test_effect_samples.py holds the demo to)
+    lecture = np.asarray(Image.open(os.path.join(os.path.dirname(HERE), "golden", "expected",
+                                                 "point_light_demo.png")).convert("RGB"), np.int64)
+    assert lecture.shape == effect_frame.shape
     assert np.abs(lecture - effect_frame).max() > 100

@@ -165,7 +165,7 @@ def _nearest(camera, meshes, px, py, chunk):
         if m.cell is not None:
             t, tri, b = _cast_grid(camera, m, dirs)
         else:
-            t, tri, b = _cast_mesh(camera, m, dirs, chunk)
+            t, tri, b = _cast_mesh(camera, m, dirs, px, py, chunk)
         nearer = t < best_t
         second_t = np.where(nearer, best_t, np.minimum(second_t, t))
         best_t = np.where(nearer, t, best_t)
@@ -180,7 +180,45 @@ def _nearest(camera, meshes, px, py, chunk):
     return {"mesh": best_m, "tri": best_tri, "bary": best_b, "point": point, "t": best_t, "gap": gap}
 
 
-def _cast_mesh(camera, m, dirs, chunk):
+BOX_MARGIN = 1.0            # pixels around a triangle's projected bounding box
+
+
+def _screen_boxes(camera, m):
+    """Each triangle's projected bounding box (x0, x1, y0, y1), grown by BOX_MARGIN, and
+    whether it is wholly in front of the eye (a ray through a pixel outside the box of such a
+    triangle cannot meet it; the others are tested against every ray)."""
+    if getattr(m, "_boxes_for", None) is not camera:
+        scr, vz = camera.screen(m.pos)
+        tri_xy = scr[m.idx]                                   # (T, 3, 2)
+        front = (vz[m.idx] > 1e-6).all(1)
+        lo = np.where(front[:, None], tri_xy.min(1), -np.inf) - BOX_MARGIN
+        hi = np.where(front[:, None], tri_xy.max(1), np.inf) + BOX_MARGIN
+        m._boxes, m._boxes_for = (lo[:, 0], hi[:, 0], lo[:, 1], hi[:, 1]), camera
+    return m._boxes
+
+
+def _intersect_pairs(orig, dirs, tri):
+    """_intersect for ray k against triangle k (rays (P, 3), triangles (P, 3, 3)): the same
+    formulas element by element."""
+    e1 = tri[:, 1] - tri[:, 0]
+    e2 = tri[:, 2] - tri[:, 0]
+    pvec = np.cross(dirs, e2)
+    det = np.einsum("pk,pk->p", e1, pvec)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / det
+        s = orig - tri[:, 0]
+        u = np.einsum("pk,pk->p", s, pvec) * inv
+        q = np.cross(s, e1)
+        v = np.einsum("pk,pk->p", dirs, q) * inv
+        t = np.einsum("pk,pk->p", e2, q) * inv
+    hit = (det > 1e-300) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+    return np.where(hit, t, np.inf), np.stack([1 - u - v, u, v], -1)
+
+
+def _cast_mesh(camera, m, dirs, px, py, chunk):
+    """The nearest front-facing hit of each ray on mesh m: only the (ray, triangle) pairs
+    whose pixel lies in the triangle's screen box are intersected (the others cannot hit), in
+    chunks of rays; ties go to the lower triangle index, as an argmin over all would."""
     n = len(dirs)
     t_out = np.full(n, np.inf)
     tri_out = np.zeros(n, np.int64)
@@ -192,14 +230,25 @@ def _cast_mesh(camera, m, dirs, chunk):
     close = (oc @ oc - proj ** 2) <= (m.radius * 1.001) ** 2
     cand = np.nonzero(close)[0]
     tris = m.pos[m.idx]
-    for s in range(0, len(cand), chunk):
-        rows = cand[s:s + chunk]
-        t, b = _intersect(camera.eye, dirs[rows], tris)
-        k = np.argmin(t, axis=1)
-        tk = t[np.arange(len(rows)), k]
-        t_out[rows] = tk
-        tri_out[rows] = k
-        b_out[rows] = b[np.arange(len(rows)), k]
+    x0, x1, y0, y1 = _screen_boxes(camera, m)
+    step = max(1, (chunk * 4096) // max(len(tris), 1))
+    for s in range(0, len(cand), step):
+        rows = cand[s:s + step]
+        rx, ry = px[rows, None], py[rows, None]
+        r, k = np.nonzero((rx >= x0) & (rx <= x1) & (ry >= y0) & (ry <= y1))
+        if len(r) == 0:
+            continue
+        t, b = _intersect_pairs(camera.eye, dirs[rows[r]], tris[k])
+        order = np.lexsort((k, t, r))                         # per ray: nearest, then lowest index
+        r, k, t, b = r[order], k[order], t[order], b[order]
+        first = np.ones(len(r), bool)
+        first[1:] = r[1:] != r[:-1]
+        r, k, t, b = r[first], k[first], t[first], b[first]
+        got = np.isfinite(t)
+        dst = rows[r[got]]
+        t_out[dst] = t[got]
+        tri_out[dst] = k[got]
+        b_out[dst] = b[got]
     return t_out, tri_out, b_out
 
 

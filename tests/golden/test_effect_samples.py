@@ -12,14 +12,24 @@ import numpy as np
 import pytest
 
 from d3d9emu import DIK_G, D3DXCreateTeapot, D3DXCreateCylinder, D3DXCreateSphere, dinput
-from d3d9emu.testing import make_device
-from d3d9emu.testing.plugin import shaders_ref_only
+from d3d9emu.testing import hal_runs_shaders, make_device
+from d3d9emu.testing.plugin import SHADERS_REF_ONLY, shaders_ref_only
 
 sys.path.insert(0, os.path.dirname(__file__))
 from demo_truth import (Camera, Mesh, cast, directional, grid_mesh, mesh_arrays, normalize,  # noqa: E402
                         per_pixel_pixels, per_vertex_pixels, point_light, to8)
 
 pytestmark = shaders_ref_only()
+
+
+def on_hal_once_it_runs_shaders(test):
+    """The multi-frame runs check the framework's clock, input and resize paths, which do not
+    depend on the device: on the C device alone once it runs shaders (the reference device's
+    frames of the same scenes are checked by the single-frame tests; each of its frames of the
+    pillars scene takes seconds), on the reference device until then."""
+    if hal_runs_shaders():
+        return pytest.mark.hal_only("the framework's paths; REF's frames are checked by the single-frame tests")(test)
+    return pytest.mark.ref_only(SHADERS_REF_ONLY)(test)
 
 _FRAMES = {}
 
@@ -151,11 +161,12 @@ def test_point_light_demo(matches_golden, frame):
     assert img[5:80, 5:200, :3].min() == 0
 
 
+@on_hal_once_it_runs_shaders
 def test_point_light_demo_animated(frame):
-    """Three frames of 0.5 s with the mouse moving 20 units a frame, in a 400x300 window: the
-    light at z = 25 sin(1.5), the camera turned by 3 x 20/100 rad; the resize goes through
+    """Two frames of 0.75 s with the mouse moving 30 units a frame, in a 400x300 window: the
+    light at z = 25 sin(1.5), the camera turned by 2 x 30/100 rad; the resize goes through
     WM_EXITSIZEMOVE (onLostDevice, Reset, onResetDevice rebuilding the projection)."""
-    img = frame("point_light_demo", "--frames", "3", "--dt", "0.5", "--orbit", "20", "--size", "400x300")
+    img = frame("point_light_demo", "--frames", "2", "--dt", "0.75", "--orbit", "30", "--size", "400x300")
     assert img.shape[:2] == (300, 400)
     point_light_truth(img, theta=1.2 * np.pi + 0.6, light_z=25.0 * np.sin(1.5), min_safe=2500)
 
@@ -187,6 +198,7 @@ def test_spot_light_demo(matches_golden, frame):
     assert g == 255 and r > 150 and r == b
 
 
+@on_hal_once_it_runs_shaders
 def test_spot_light_demo_key_g(frame):
     """G held for two frames of 0.2 s: the spot power rises by 25 dt a frame, to 26."""
     dinput.script.press(DIK_G)
@@ -297,6 +309,7 @@ def test_colored_cube_demo(matches_golden, frame):
     assert np.abs(ff[m][:, :3].astype(int) - img[m][:, :3]).max() <= 1
 
 
+@on_hal_once_it_runs_shaders
 def test_colored_waves_demo(matches_golden, frame):
     """Wireframe lines carry their end vertices' colours: at each grid vertex that projects
     within 0.1 px of a pixel centre, with no other vertex within 4 px on screen, the pixel shows
