@@ -15,7 +15,7 @@ import sys
 
 import scenes
 from common import WARMUP, alternate, batch_median, capture_frame, timed  # noqa: F401
-from report import write_report
+from report import EFFECT_SCENES, write_effects_section, write_report
 from scenes import SCENES, make_device, readback  # noqa: F401  (the names older tools use)
 import speed_error
 
@@ -58,7 +58,14 @@ def main(argv=None):
                    help="times each scene runs per thread count, the counts alternating (default 3)")
     p.add_argument("--report", action="store_true",
                    help="also write bench/REPORT.md and bench/report.png from this run")
+    p.add_argument("--effects-report", action="store_true",
+                   help="run fx_compile, effect_overhead and effect_demos on one thread and rewrite only "
+                        "the effects section of bench/REPORT.md")
     args = p.parse_args(argv)
+    if args.effects_report:
+        if args.scenes == list(SCENES):
+            args.scenes = list(EFFECT_SCENES)
+        args.threads = "1"
     from d3d9emu.progress import Progress       # a bar on stderr when it is a terminal
     lines = []
     threads = [int(x) for x in args.threads.split(",")]
@@ -83,6 +90,8 @@ def main(argv=None):
             print(json.dumps(line), flush=True)
         speed_error.plot(sweep_lines, os.path.join(HERE, "speed_error.png"))
         write_report(lines, speed_error.markdown(config_lines, sweep_lines), speedups)
+    elif args.effects_report:
+        write_effects_section(lines)
 
 
 if __name__ == "__main__":

@@ -343,7 +343,11 @@ def scene_effect_overhead(repeats):
     worlds = [D3DXMatrixTranslation(None, (k % 40) - 20, (k // 40) - 12, 0) for k in range(1000)]
     objects = [(w, w * vp, D3DXCOLOR(k / 1000, 0.5, 0.25, 1)) for k, w in enumerate(worlds)]
 
+    # each timed function is one pass over the 1,000 objects, Begin to End as a frame draws
+    # them (so bench/ab.py's captured frame is the whole loop too)
     def effect_only():
+        fx.Begin(0)
+        fx.BeginPass(0)
         for w, wvp, c in objects:
             fx.SetMatrix(h_wvp, wvp)
             fx.SetValue(h_amb, c, 16)
@@ -351,8 +355,12 @@ def scene_effect_overhead(repeats):
             fx.SetValue(h_spec, c, 16)
             fx.SetValue(h_world, w, 64)
             fx.CommitChanges()
+        fx.EndPass()
+        fx.End()
 
     def full():
+        fx.Begin(0)
+        fx.BeginPass(0)
         for w, wvp, c in objects:
             fx.SetMatrix(h_wvp, wvp)
             fx.SetValue(h_amb, c, 16)
@@ -361,18 +369,20 @@ def scene_effect_overhead(repeats):
             fx.SetValue(h_world, w, 64)
             fx.CommitChanges()
             box.DrawSubset(0)
+        fx.EndPass()
+        fx.End()
 
+    t_fx = timed(effect_only, repeats)
     fx.Begin(0)
     fx.BeginPass(0)
-    t_fx = timed(effect_only, repeats)
     try:
         box.DrawSubset(0)
         shader_draw = True
     except D3DError:
         shader_draw = False
-    t_full = timed(full, repeats) if shader_draw else None
     fx.EndPass()
     fx.End()
+    t_full = timed(full, repeats) if shader_draw else None
     line = {"scene": "effect_overhead", "draws": 1000, "shader_draw": shader_draw,
             "effect_us": round(t_fx / 1000 * 1e6, 2)}
     if shader_draw:
@@ -394,8 +404,7 @@ def scene_effect_overhead(repeats):
         t_c = timed(c_only, repeats)
         line["draw_python_us"] = round((t_api - t_c) / 1000 * 1e6, 2)
         line["us_per_draw"] = round(line["effect_us"] + line["draw_python_us"], 2)
-    fx.Release()
-    return line
+    return line          # (the effect stays alive: bench/ab.py times effect_only after this returns)
 
 
 FX_DIR = os.path.join(os.path.dirname(HERE), "samples", "fx")

@@ -579,13 +579,18 @@ class ID3DXEffect(Unknown):
                 todo += t.annotations
                 for ps in t.passes:
                     todo += ps.annotations
+            todo_all = []
             while todo:
                 p = todo.pop()
                 if id(p) in own:
                     continue
                 own.add(id(p))
+                todo_all.append(p)
                 todo += p.members + p.items + p.annotations
             self._own_handles = own
+            for p in todo_all:
+                if p.fast_n:
+                    p.fast_owner = self
         return own
 
     def _param(self, h, what="parameter"):
@@ -750,19 +755,20 @@ class ID3DXEffect(Unknown):
 
     # ---- values --------------------------------------------------------------------------------
     def SetValue(self, hParameter, pData, Bytes):
-        if type(hParameter) is P.EffectParam and id(hParameter) in self._own_handles:
-            n = hParameter.fast_n
-            if n and n <= Bytes:
-                t = type(pData)
-                size = _CT_SIZE.get(t)
-                if size is None:
-                    size = _ct_size(t)
-                if size >= n:                   # a ctypes structure or array: copy its bytes
+        # the fast path: a numeric parameter of this effect (fast_owner; a name, another
+        # effect's handle or an object parameter has none) from a ctypes value of at least
+        # its size, enough Bytes: one copy of its bytes
+        try:
+            if hParameter.fast_owner is self:
+                n = hParameter.fast_n
+                if n <= Bytes and _CT_SIZE[type(pData)] >= n:
                     _ffi_memmove(hParameter.fast_dst, pData, n)
                     st = hParameter.store
                     for d in st.dirty:
                         d.add(st)
-                    return L.D3D_OK
+                    return _D3D_OK
+        except (AttributeError, KeyError, TypeError):
+            _ct_size(type(pData))               # known the next time
         P.set_value(self._param(hParameter), pData, Bytes)
         return L.D3D_OK
 
@@ -845,13 +851,15 @@ class ID3DXEffect(Unknown):
         return [D3DXVECTOR4(*v) for v in P.get_vector_array(self._param(hParameter), Count)]
 
     def SetMatrix(self, hParameter, pMatrix):
-        if (type(hParameter) is P.EffectParam and hParameter.fast_mat and type(pMatrix) is D3DXMATRIX
-                and id(hParameter) in self._own_handles):
-            _ffi_memmove(hParameter.fast_dst, pMatrix, 64)      # D3DXMATRIX is row-major as the storage
-            st = hParameter.store
-            for d in st.dirty:
-                d.add(st)
-            return L.D3D_OK
+        try:
+            if hParameter.fast_owner is self and hParameter.fast_mat and type(pMatrix) is D3DXMATRIX:
+                _ffi_memmove(hParameter.fast_dst, pMatrix, 64)      # D3DXMATRIX is row-major as the storage
+                st = hParameter.store
+                for d in st.dirty:
+                    d.add(st)
+                return _D3D_OK
+        except AttributeError:
+            pass
         P.set_matrix(self._param(hParameter), pMatrix)
         return L.D3D_OK
 
@@ -1396,6 +1404,7 @@ def _set_manual(dev, key, value):
 
 _ffi_memmove = ffi.memmove
 _CT_SIZE = {}
+_D3D_OK = L.D3D_OK
 
 
 def _ct_size(t):

@@ -100,6 +100,7 @@ class EffectParam:
     fast_n = 0           # bytes of a numeric parameter (the ID3DXEffect setters' fast path)
     fast_dst = None      # a cffi char * to its value
     fast_mat = False     # a float4x4
+    fast_owner = None    # the ID3DXEffect whose handle it is, where fast_n is set
 
     def __init__(self, name, semantic, cls, ptype, rows, cols, elements, flags, store, offset, obj_offset,
                  parent=None, full_name=None):
