@@ -163,4 +163,16 @@ void d3d9emu_finish(struct d3d9emu_context *ctx);
 HRESULT d3d9emu_process_vertices(struct d3d9emu_context *ctx, const struct d3d9emu_draw *draw,
                                  uint32_t count, struct d3d9emu_processed_vertex *out);
 
+/* ID3DXEffect's float constant uploads (effect_upload.c, built by d3d9emu/d3dx/effect.py). */
+struct d3d9emu_fx_copy {
+    float *dst;            /* the first of `regs` registers of 4 floats */
+    const float *src;      /* the parameter's value */
+    uint32_t regs;
+    uint32_t inner;        /* components taken per register (the rest are written 0) */
+    uint32_t reg_step;     /* floats of src between registers */
+    uint32_t comp_step;    /* floats of src between components */
+    uint64_t bit;          /* the parameter's dirty bit */
+};
+void d3d9emu_fx_upload(const struct d3d9emu_fx_copy *ops, uint32_t n, uint64_t dirty);
+
 #endif

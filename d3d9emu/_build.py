@@ -16,7 +16,7 @@ CSRC = os.path.join(os.path.dirname(HERE), "csrc")
 HEADERS = ["d3d9types.h", "d3d9emu.h", "shader_vm.h"]
 SOURCES = ["context.c", "state.c", "derive.c", "fetch.c", "vertex.c", "light.c", "clip.c", "setup.c",
            "fragment.c", "fragment_avx512.c", "lines.c", "draw.c", "schedule.c", "threads.c", "surface.c",
-           "queue.c", "shader_vm.c", "shader_vm_native.c", "shader_vm_portable.c"]
+           "queue.c", "shader_vm.c", "shader_vm_native.c", "shader_vm_portable.c", "effect_upload.c"]
 
 
 def cdef_text():

@@ -118,6 +118,7 @@ class EffectPass:
         self.deps = {}           # Storage -> [callable] re-run by CommitChanges (states)
         self.cdeps = {}          # Storage -> [(Shadow, ConstOp)] of its shader constants
         self.direct = None       # Storage -> [callable] writing them into the device (see _direct_writers)
+        self.c_bits = {}         # Storage -> its bit in the d3d9emu_fx_upload table (c_ops, c_n)
         self.used = set()        # Storage of every parameter the pass reads
 
     def __repr__(self):
@@ -1159,16 +1160,32 @@ class ID3DXEffect(Unknown):
             ep.direct = {}
             ep.direct_all = []
             files = {}
+            table = []
             for st, items in ep.cdeps.items():
                 for sh, op in items:
                     cf = self._direct.file(sh.kind)
                     files[id(cf)] = cf
                     dest = cf.f if sh.regset == L.D3DXRS_FLOAT4 else cf.i if sh.regset == L.D3DXRS_INT4 else cf.b
+                    row = _upload_row(op, dest, ep.c_bits, st)
+                    if row is not None:
+                        table.append(row)
+                        continue
                     w = op.writer(dest)
                     ep.direct.setdefault(st, []).append(w)
                     ep.direct_all.append(w)
             for st, ws in ep.direct.items():         # one callable per parameter
                 ep.direct[st] = ws[0] if len(ws) == 1 else (lambda ws=tuple(ws): [f() for f in ws])
+            ep.c_n = len(table)
+            ep.c_ops = ffi.new("struct d3d9emu_fx_copy[]", max(1, len(table)))
+            for k, (dst, src, regs, inner, reg_step, comp_step, bit) in enumerate(table):
+                c = ep.c_ops[k]
+                c.dst, c.src, c.regs, c.inner, c.reg_step, c.comp_step, c.bit = (
+                    dst, src, regs, inner, reg_step, comp_step, bit)
+            every = 0
+            for bit in ep.c_bits.values():
+                every |= bit
+            if table:
+                ep.direct_all.append(functools.partial(L.d3d9emu_fx_upload, ep.c_ops, ep.c_n, every))
             ep.direct_files = list(files.values())
         return ep.direct_all, ep.direct_files
 
@@ -1260,13 +1277,21 @@ class ID3DXEffect(Unknown):
             if ep.direct is None:
                 self._direct_writers(ep)
             direct = ep.direct
+            bits = ep.c_bits
             wrote = False
+            mask = 0
             for st in dirty:
+                b = bits.get(st)
+                if b is not None:
+                    mask |= b
                 f = direct.get(st)
                 if f is not None:
                     wrote = True
                     f()
             dirty.clear()
+            if mask:
+                _fx_upload(ep.c_ops, ep.c_n, mask)
+                wrote = True
             if wrote:
                 for cf in ep.direct_files:
                     cf.serial += 1
@@ -1403,6 +1428,34 @@ def _set_manual(dev, key, value):
 
 
 _ffi_memmove = ffi.memmove
+_fx_upload = L.d3d9emu_fx_upload
+
+
+def _upload_row(op, dest, bits, st):
+    """The d3d9emu_fx_upload row (dst, src, regs, inner, reg_step, comp_step, bit) of a float
+    ConstOp whose parameter is all floats, its bit taken from `bits` (64 at most a pass), or
+    None to leave the op to its Python writer. Every extent is checked here: C trusts it."""
+    if op.regset != L.D3DXRS_FLOAT4 or op.src is None or op.c0 != 0 or not 0 < op.c1 <= 4:
+        return None
+    bit = bits.get(st)
+    if bit is None:
+        if len(bits) >= 64:
+            return None
+        bit = bits[st] = 1 << len(bits)
+    regs = op.hi - op.lo
+    f32 = op.st.f32
+    if op.trans:            # register j = column j: components f32[o + i * cols + j], i < rows
+        reg_step, comp_step = 1, op.cols
+    else:                   # register j = row j: f32[o + j * cols + i], i < cols
+        reg_step, comp_step = op.cols, 1
+    last = op.o + (regs - 1) * reg_step + (op.c1 - 1) * comp_step
+    if not (0 < regs and op.hi <= len(dest) and 0 <= op.o and last < len(f32) and dest.dtype == np.float32
+            and dest.flags.c_contiguous and dest.shape[1:] == (4,) and f32.dtype == np.float32
+            and f32.flags.c_contiguous):
+        return None         # (a bit assigned above stays: harmless, the storage's other ops may use it)
+    dst = ffi.cast("float *", dest.ctypes.data) + 4 * op.lo
+    src = ffi.cast("float *", f32.ctypes.data) + op.o
+    return dst, src, regs, op.c1, reg_step, comp_step, bit
 _CT_SIZE = {}
 _D3D_OK = L.D3D_OK
 

@@ -512,6 +512,9 @@ def test_constants_written_into_the_device_match_the_setters():
     for a, b in zip(_direct_run(logged, fx_logged), _direct_run(plain, fx_plain)):
         for x, y in zip(a, b):
             assert np.array_equal(x, y)
+    # the float constants went through csrc/effect_upload.c's table, the int and bool ones not
+    ep = fx_plain.techniques[0].passes[0]
+    assert ep.c_n >= 8 and len(ep.direct) >= 4
     shaders = plain._shaders
     serial = shaders.vs_consts.serial, shaders.ps_consts.serial
     fx_plain.Begin(0)
