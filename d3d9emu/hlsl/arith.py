@@ -46,6 +46,8 @@ def evaluate(op, consts, n):
         r = R.cmp(a[0], a[1], a[2])
     elif op == "lrp":
         r = R.lrp(a[0], a[1], a[2])
+    elif op == "nrm":
+        r = R.nrm(a[0])
     elif op == "abs":
         r = np.abs(a[0])
     elif op == "sin":

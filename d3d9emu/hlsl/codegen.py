@@ -18,7 +18,7 @@ import dataclasses
 from .._ffi import lib
 from ..shader.model import IDENTITY_SWIZZLE, Comment, Dcl, Dst, Instruction, Program, RelAddr, Src, Version
 from ..shader.encode import encode
-from .ir import Builder, Opnd, Ref, fuse_mad, live_code
+from .ir import Builder, Opnd, Ref, fuse_mad, fuse_nrm, live_code
 from .lower import register_count
 
 R = lib
@@ -31,8 +31,8 @@ LIMITS = {  # temps, float constants, instruction slots (arithmetic for ps_2_0)
 }
 _OPC = {"mov": "MOV", "add": "ADD", "mul": "MUL", "mad": "MAD", "dp3": "DP3", "dp4": "DP4", "rcp": "RCP",
         "rsq": "RSQ", "exp": "EXP", "log": "LOG", "pow": "POW", "min": "MIN", "max": "MAX", "slt": "SLT",
-        "sge": "SGE", "cmp": "CMP", "frc": "FRC", "abs": "ABS", "sat": "MOV", "mova": "MOVA"}
-_SLOTS = {"pow": 3}
+        "sge": "SGE", "cmp": "CMP", "frc": "FRC", "abs": "ABS", "sat": "MOV", "mova": "MOVA", "nrm": "NRM"}
+_SLOTS = {"pow": 3, "nrm": 3}
 _USAGE = {"POSITION": "POSITION", "BLENDWEIGHT": "BLENDWEIGHT", "BLENDINDICES": "BLENDINDICES",
           "NORMAL": "NORMAL", "PSIZE": "PSIZE", "TEXCOORD": "TEXCOORD", "TANGENT": "TANGENT",
           "BINORMAL": "BINORMAL", "TESSFACTOR": "TESSFACTOR", "POSITIONT": "POSITIONT", "COLOR": "COLOR",
@@ -75,6 +75,8 @@ class Generator:
         kills = [b.operand(k) for k in self.lw.kill]
         self.pending_roots = [o for _, o in outputs] + kills
         if b.optimize:
+            if self.major >= 2:
+                fuse_nrm(b.code, self.pending_roots)
             fuse_mad(b.code, self.pending_roots)
         self.expand_trig()
         outputs = [(sem, self.remap_opnd(o)) for sem, o in outputs]

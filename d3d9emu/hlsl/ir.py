@@ -16,7 +16,7 @@ from . import arith
 OPS = {
     "mov": 1, "add": 2, "mul": 2, "mad": 3, "dp2": 2, "dp3": 2, "dp4": 2, "rcp": 1, "rsq": 1,
     "exp": 1, "log": 1, "pow": 2, "min": 2, "max": 2, "slt": 2, "sge": 2, "cmp": 3, "frc": 1,
-    "abs": 1, "sin": 1, "cos": 1, "lrp": 3, "sat": 1, "tex": 2,
+    "abs": 1, "sin": 1, "cos": 1, "lrp": 3, "sat": 1, "tex": 2, "nrm": 1,
 }
 SCALAR_OPS = {"rcp", "rsq", "exp", "log", "pow", "sin", "cos"}
 DOT_OPS = {"dp2": 2, "dp3": 3, "dp4": 4}
@@ -191,8 +191,8 @@ class Builder:
             return out
         opnds = [self.operand(a) for a in args]
         key = (op,) + tuple(o.key() for o in opnds)
-        if self.optimize and op in ("add", "mul", "min", "max") and opnds[1].key() < opnds[0].key() and op in (
-                "add", "mul"):
+        if self.optimize and (op in ("add", "mul") or op in DOT_OPS) and opnds[1].key() < opnds[0].key():
+            # commutative exactly: the legacy multiply too, and a dp sums its products in one order
             key = (op, opnds[1].key(), opnds[0].key())
         if self.optimize and key in self.cse:
             ins = self.cse[key]
@@ -274,11 +274,7 @@ def live_code(code, roots):
     return [i for i in code if id(i) in need]
 
 
-def fuse_mad(code, roots):
-    """mul + add -> mad where the product has no other reader: the same result, since D3D9's mad
-    rounds the product and the sum separately (docs/shader-arithmetic.md R3), in one slot
-    fewer. `roots` are the operands read from outside the code (outputs, kills). Rewrites the
-    adds in place; the muls become dead."""
+def _uses(code, roots):
     uses = {}
     for ins in code:
         for a in ins.args:
@@ -287,10 +283,66 @@ def fuse_mad(code, roots):
             uses[id(r.ins)] = uses.get(id(r.ins), 0) + 1
     for o in roots:
         uses[id(o.ins)] = uses.get(id(o.ins), 0) + 1
+    return uses
+
+
+def fuse_nrm(code, roots):
+    """x * rsq(dp3(x, x)) -> nrm x (vs_2_0 / ps_2_0 and later) where the dp3 and the rsq have
+    no other reader, as fxc emits normalize: nrm is exactly that (docs/shader-arithmetic.md
+    R14: dp3, rsq's FLT_MAX for 0, the products by the legacy multiply), and the C shader VM
+    runs it as one instruction. A normalize whose squared length is read again (distance of
+    the same vector) keeps dp3 / rsq / mul, which share it. Rewrites the muls in place."""
+    uses = _uses(code, roots)
+    for ins in code:
+        if ins.op != "mul" or ins.width != 3:
+            continue
+        for k in (0, 1):
+            x, s = ins.args[k], ins.args[1 - k]
+            q = s.ins
+            if (q.op != "rsq" or s.neg or len(set(s.swz)) != 1 or uses.get(id(q)) != 1
+                    or q.args[0].neg or len(set(q.args[0].swz)) != 1):
+                continue
+            d = q.args[0].ins
+            if d.op != "dp3" or uses.get(id(d)) != 1 or len(x.swz) != 3:
+                continue
+            if all(a.ins is x.ins and a.swz == x.swz and a.neg == x.neg for a in d.args):
+                ins.op = "nrm"
+                ins.args = [x]
+                uses[id(q)] = 0
+                break
+
+
+def is_uniform(ins, memo):
+    """Whether a value depends on no per-vertex or per-pixel input (a uniform or a literal)."""
+    got = memo.get(id(ins))
+    if got is None:
+        if ins.op in ("const", "uniform"):
+            got = True
+        elif ins.op in ("input", "urel", "phi", "lphi", "tex"):
+            got = False
+        else:
+            got = all(is_uniform(a.ins, memo) for a in ins.args) and all(
+                is_uniform(r.ins, memo) for r in ins.refs or ())
+        memo[id(ins)] = got
+    return got
+
+
+def fuse_mad(code, roots):
+    """mul + add -> mad where the product has no other reader: the same result, since D3D9's mad
+    rounds the product and the sum separately (docs/shader-arithmetic.md R3), in one slot
+    fewer. `roots` are the operands read from outside the code (outputs, kills). Rewrites the
+    adds in place; the muls become dead."""
+    uses = _uses(code, roots)
+    memo = {}
     for ins in code:
         if ins.op != "add":
             continue
-        for k in (0, 1):
+        # of two products, fuse the one that varies: a product of uniforms alone is computed
+        # once per draw by the C shader VM (its prologue), a varying one per vertex or pixel
+        order = (0, 1)
+        if all(ins.args[k].ins.op == "mul" for k in (0, 1)) and is_uniform(ins.args[0].ins, memo):
+            order = (1, 0)
+        for k in order:
             m = ins.args[k]
             if m.ins.op != "mul" or uses.get(id(m.ins)) != 1:
                 continue

@@ -1139,12 +1139,21 @@ class Lowerer:
             t = b.op("mul", [x[2], x[0], x[1]], [y[1], y[2], y[0]])
             return b.op("mad", [x[1], x[2], x[0]], [y[2], y[0], y[1]], [r.negate() for r in t])
         if name == "reflect":
+            # i - 2 dot(i, n) n as n * (-2 dot(i, n)) + i: the negation is one scalar's, not each
+            # component of n's; for i = -v, dot(v, n) (shared with a diffuse term's) doubled.
+            # Exact rewrites: negation and doubling are exact, and a dp sums exact negations
             i, n = vals
             k = min(len(i), len(n))
             i, n = i[:k], n[:k]
-            d = self.dot(i, n)
-            d2 = b.op("add", d, d)
-            return b.op("mad", [r.negate() for r in n], d2, i)
+            if not b.optimize:
+                d = self.dot(i, n)
+                return b.op("mad", [r.negate() for r in n], b.op("add", d, d), i)
+            if all(r.neg for r in i):
+                d = self.dot([r.negate() for r in i], n)
+                m = b.op("add", d, d)
+            else:
+                m = b.op("mul", self.dot(i, n), b.const([-2.0]))
+            return b.op("mad", n, m, i)
         if name == "refract":
             i, n, eta = vals
             k = min(len(i), len(n))
