@@ -2,9 +2,8 @@
 what a person checks at a glance (README.md's samples table), and every demo against the
 lecture's equations evaluated independently in numpy float64 at thousands of pixels
 (demo_truth.py: rays from the eye, world-space barycentrics, the equations per vertex or per
-pixel as the demo's effect computes them).
-
-The shaders run on the reference device until the C device's shader VM lands."""
+pixel as the demo's effect computes them), on the C device and the reference device, and the
+two devices' frames against each other. The golden images are the C device's frames."""
 import os
 import sys
 
@@ -333,3 +332,23 @@ def test_colored_waves_demo(matches_golden, frame):
     assert match.mean() >= 0.9, match.mean()
     # black, blue, green and red vertices among them (yellow, |y| > 1, is rare)
     assert set(band[sel][match]) >= {0, 1, 2, 3}
+
+
+# ---------------------------------------------------------------- HAL against REF
+@pytest.mark.parametrize("name", ["point_light_demo", "spot_light_demo", "phong_demo", "specular_demo",
+                                  "diffuse_demo", "ambient_diffuse_demo", "colored_cube_demo"])
+def test_the_c_device_draws_the_reference_frame(name):
+    """The same demo frame on the C device (the VM, float32) and on the reference device
+    (float64): within 1/255 everywhere, and off by one at very few pixels (a colour or a vertex
+    output at a rounding boundary). The frames come from the tests above when they ran."""
+    from d3d9emu import D3DDEVTYPE_HAL, D3DDEVTYPE_REF
+    import golden
+    frames = []
+    for devtype, extra in ((D3DDEVTYPE_HAL, ()), (D3DDEVTYPE_REF, ("--ref",))):
+        key = (devtype, name)
+        if key not in _FRAMES:
+            _FRAMES[key] = golden.render_sample(name, *extra)
+        frames.append(_FRAMES[key][..., :3].astype(np.int64))
+    diff = np.abs(frames[0] - frames[1]).max(-1)
+    assert diff.max() <= 1, (name, diff.max(), np.argwhere(diff > 1)[:5])
+    assert (diff > 0).mean() < 1e-4, (name, int((diff > 0).sum()))
