@@ -56,10 +56,11 @@ def effects_section(lines):
     g = [x for x in one if x["scene"] == "effect_overhead"]
     if g:
         m = median(g, "us_per_draw")
-        how = "DrawSubset with the shaders" if m["shader_draw"] else \
+        how = "DrawSubset of a box with the pass's shaders, its C draw subtracted" if m["shader_draw"] else \
             "DrawSubset's Python part measured on fixed function (the C device draws no shaders)"
-        out.append("| per object: SetMatrix + 4 x SetValue + CommitChanges + DrawSubset (Python, %s) | "
-                   "%.2f µs (effect %.2f µs) | 8 µs |" % (how, m["us_per_draw"], m["effect_us"]))
+        out.append("| per object: SetMatrix + 4 x SetValue + CommitChanges + DrawSubset, Python (%s) | "
+                   "%.2f µs (effect %.2f µs, DrawSubset %.2f µs) | 8 µs |" % (
+                       how, m["us_per_draw"], m["effect_us"], m["draw_python_us"]))
     for reason in sorted({x["skipped"] for x in one if x["scene"] == "effect_demos" and "skipped" in x}):
         out.append("| the demos' frames against fixed function | skipped: %s | |" % reason)
     for demo in ("point_light_demo", "spot_light_demo", "phong_demo"):

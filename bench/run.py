@@ -90,7 +90,8 @@ def shader_report():
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenes", nargs="*", default=list(SCENES))
+    default = [n for n in SCENES if n not in scenes.DEMO_SCENES]      # those are for ab.py's pairs
+    p.add_argument("scenes", nargs="*", default=default)
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--threads", default="1,2", help="rasterizer thread counts to run (default 1,2)")
     p.add_argument("--rounds", type=int, default=3,
@@ -111,7 +112,7 @@ def main(argv=None):
         write_shader_section(text)
         return
     if args.effects_report:
-        if args.scenes == list(SCENES):
+        if args.scenes == default:
             args.scenes = list(EFFECT_SCENES)
         args.threads = "1"
     from d3d9emu.progress import Progress       # a bar on stderr when it is a terminal

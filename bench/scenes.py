@@ -481,7 +481,21 @@ def scene_effect_overhead(repeats):
     line = {"scene": "effect_overhead", "draws": 1000, "shader_draw": shader_draw,
             "effect_us": round(t_fx / 1000 * 1e6, 2)}
     if shader_draw:
-        line["us_per_draw"] = round(t_full / 1000 * 1e6, 2)
+        ctx, desc = dev._ctx, dev._desc
+
+        def c_only():           # the same draws by the C call alone, the pass's shaders bound
+            fx.Begin(0)
+            fx.BeginPass(0)
+            box.DrawSubset(0)
+            for _ in objects:
+                _lib.d3d9emu_draw(ctx, desc)
+            fx.EndPass()
+            fx.End()
+        t_c = timed(c_only, repeats)
+        line["total_us_per_draw"] = round(t_full / 1000 * 1e6, 2)
+        line["c_us_per_draw"] = round(t_c / 1000 * 1e6, 2)
+        line["us_per_draw"] = round((t_full - t_c) / 1000 * 1e6, 2)      # the Python part
+        line["draw_python_us"] = round(line["us_per_draw"] - line["effect_us"], 2)
     else:
         dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -30), D3DXVECTOR3(0, 0, 0),
                                                         D3DXVECTOR3(0, 1, 0)))
@@ -621,9 +635,29 @@ def scene_effect_demos(repeats):
     return out
 
 
+def _one_frame_scene(name, make):
+    def scene(repeats):
+        frame = make()
+        t = timed(frame, repeats)
+        return {"scene": name, "size": "800x600", "frame_ms": round(t * 1e3, 3)}
+    scene.__doc__ = "One frame of %s (for bench/ab.py SCENE --scene-b OTHER)." % name
+    return scene
+
+
+# The effect demos' frames and their fixed-function twins one by one, so that bench/ab.py can
+# time a pair in turns: ab.py grid_gouraud --scene-b demo_point_light, ab.py teapot_gouraud
+# --scene-b demo_phong (effect_demos measures the same ratios in one process).
+DEMO_SCENES = {
+    "demo_point_light": _one_frame_scene("demo_point_light", lambda: _demo("point_light_demo", "PointLightDemo")[1]),
+    "demo_spot_light": _one_frame_scene("demo_spot_light", lambda: _demo("spot_light_demo", "SpotlightDemo")[1]),
+    "demo_phong": _one_frame_scene("demo_phong", lambda: _demo("phong_demo", "PhongDemo")[1]),
+    "grid_gouraud": _one_frame_scene("grid_gouraud", lambda: _fixed_function_grid()[1]),
+    "teapot_gouraud": _one_frame_scene("teapot_gouraud", lambda: _fixed_function_teapot()[1]),
+}
+
 SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": scene_point_light,
           "point_light_phong": scene_point_light_phong, "point_light_vs": scene_point_light_vs,
           "point_light_ps": scene_point_light_ps, "tiny_tris": scene_tiny_tris,
           "draw_overhead": scene_draw_overhead, "lit_vertices": scene_lit_vertices,
           "point_light_grid": scene_point_light_grid, "effect_overhead": scene_effect_overhead,
-          "fx_compile": scene_fx_compile, "effect_demos": scene_effect_demos}
+          "fx_compile": scene_fx_compile, "effect_demos": scene_effect_demos, **DEMO_SCENES}
