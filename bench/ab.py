@@ -16,6 +16,7 @@ import os
 import statistics
 import subprocess
 import sys
+import time
 
 from common import alternate, batch_median, capture_frame
 
@@ -27,8 +28,9 @@ def child(tree, scene, threads, batch):
     sys.path[:0] = [tree, os.path.join(tree, "bench")]
     import run               # the tree's bench/run.py, and through it the tree's d3d9emu
     frame = capture_frame(run, scene, threads)
+    clock = time.process_time if os.environ.get("AB_CLOCK") == "cpu" else time.perf_counter
     for _ in sys.stdin:
-        print("%.6f" % batch_median(frame, batch), flush=True)
+        print("%.6f" % batch_median(frame, batch, clock), flush=True)
 
 
 def main():
@@ -44,8 +46,14 @@ def main():
                         "fixed-function frame")
     p.add_argument("--pairs", type=int, default=40)
     p.add_argument("--batch", type=int, default=15, help="frames per turn")
+    p.add_argument("--cpu", action="store_true",
+                   help="time the processes' CPU time instead of the wall clock (one-thread runs on a "
+                        "machine whose other processes take the cores away: the time each ran, not the "
+                        "time it waited for a core)")
     p.add_argument("--child", nargs=4, help=argparse.SUPPRESS)
     args = p.parse_args()
+    if args.cpu:
+        os.environ["AB_CLOCK"] = "cpu"
     if args.child:
         tree, scene, threads, batch = args.child
         child(tree, scene, int(threads), int(batch))

@@ -25,12 +25,12 @@ def timed(frame, repeats, warmup=WARMUP):
     return statistics.median(times)
 
 
-def batch_median(frame, batch):
+def batch_median(frame, batch, clock=time.perf_counter):
     times = []
     for _ in range(batch):
-        t0 = time.perf_counter()
+        t0 = clock()
         frame()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return statistics.median(times) * 1e3
 
 

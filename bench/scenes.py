@@ -585,11 +585,12 @@ def _fixed_function_teapot():
     dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, eye, D3DXVECTOR3(0, 0, 0), D3DXVECTOR3(0, 1, 0)))
     dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 800 / 600, 1, 5000))
 
-    def frame():
+    def frame():            # a book 2 drawScene, as the demo's (Present included)
         dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFFEEEEEE, 1.0, 0)
         dev.BeginScene()
         teapot.DrawSubset(0)
         dev.EndScene()
+        dev.Present(None, None, None, None)
         readback(dev)
     return dev, frame
 
