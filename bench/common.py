@@ -11,17 +11,18 @@ import time
 WARMUP = 8
 
 
-def timed(frame, repeats, warmup=WARMUP):
+def timed(frame, repeats, warmup=WARMUP, clock=time.perf_counter):
     """The median time of `repeats` frames after `warmup` untimed ones: enough for caches and
     for the two-thread split, which learns each draw's shares from the threads' measured
-    speeds over the first few frames."""
+    speeds over the first few frames. clock=time.process_time: CPU time (one-thread Python
+    loops on a machine whose other processes take the cores)."""
     for _ in range(warmup):
         frame()
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         frame()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return statistics.median(times)
 
 
@@ -62,7 +63,7 @@ def capture_frame(run, scene, threads):
         dev.set_threads(threads)
         return dev
     module.make_device = make_device_threads
-    module.timed = lambda frame, repeats, warmup=2: (frames.append(frame), 1.0)[1]
+    module.timed = lambda frame, repeats, warmup=2, **kw: (frames.append(frame), 1.0)[1]
     try:
         run.SCENES[scene](1)
     finally:

@@ -6,6 +6,7 @@ bench/peers.py replace those three names in this module to capture a scene's fra
 A frame is Clear + draws + EndScene + the back buffer read into numpy (to_rgba).
 """
 import os
+import time
 import sys
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # numpy's BLAS threads spin on the other core
@@ -420,6 +421,9 @@ def scene_point_light_grid(repeats):
     return out
 
 
+CPU = time.process_time     # effect_overhead's Python loops: the CPU time they took, not the wall
+
+
 def scene_effect_overhead(repeats):
     """1,000 x (SetMatrix + 4 x SetValue + CommitChanges + DrawSubset) inside a pass of the
     textbook's pointlight.fx (book 2's per-object effect loop): the ID3DXEffect's Python cost
@@ -467,7 +471,7 @@ def scene_effect_overhead(repeats):
         fx.EndPass()
         fx.End()
 
-    t_fx = timed(effect_only, repeats)
+    t_fx = timed(effect_only, repeats, clock=CPU)
     fx.Begin(0)
     fx.BeginPass(0)
     try:
@@ -477,25 +481,31 @@ def scene_effect_overhead(repeats):
         shader_draw = False
     fx.EndPass()
     fx.End()
-    t_full = timed(full, repeats) if shader_draw else None
+    t_full = timed(full, repeats, clock=CPU) if shader_draw else None
     line = {"scene": "effect_overhead", "draws": 1000, "shader_draw": shader_draw,
             "effect_us": round(t_fx / 1000 * 1e6, 2)}
     if shader_draw:
         ctx, desc = dev._ctx, dev._desc
 
-        def c_only():           # the same draws by the C call alone, the pass's shaders bound
+        def effect_and_c():     # the same loop with DrawSubset's C call alone (the same C work)
             fx.Begin(0)
             fx.BeginPass(0)
             box.DrawSubset(0)
-            for _ in objects:
+            for w, wvp, c in objects:
+                fx.SetMatrix(h_wvp, wvp)
+                fx.SetValue(h_amb, c, 16)
+                fx.SetValue(h_dif, c, 16)
+                fx.SetValue(h_spec, c, 16)
+                fx.SetValue(h_world, w, 64)
+                fx.CommitChanges()
                 _lib.d3d9emu_draw(ctx, desc)
             fx.EndPass()
             fx.End()
-        t_c = timed(c_only, repeats)
+        t_fc = timed(effect_and_c, repeats, clock=CPU)
         line["total_us_per_draw"] = round(t_full / 1000 * 1e6, 2)
-        line["c_us_per_draw"] = round(t_c / 1000 * 1e6, 2)
-        line["us_per_draw"] = round((t_full - t_c) / 1000 * 1e6, 2)      # the Python part
-        line["draw_python_us"] = round(line["us_per_draw"] - line["effect_us"], 2)
+        line["c_us_per_draw"] = round((t_fc - t_fx) / 1000 * 1e6, 2)
+        line["draw_python_us"] = round((t_full - t_fc) / 1000 * 1e6, 2)
+        line["us_per_draw"] = round(line["effect_us"] + line["draw_python_us"], 2)      # the Python part
     else:
         dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -30), D3DXVECTOR3(0, 0, 0),
                                                         D3DXVECTOR3(0, 1, 0)))
@@ -628,7 +638,10 @@ def scene_effect_demos(repeats):
         for f in (frame, ff):
             for _ in range(WARMUP):
                 f()
-        a, b, (q1, med, q3) = alternate(lambda: batch_median(ff, 5), lambda: batch_median(frame, 5), 10)
+        # CPU time: on a shared machine a 2.5 ms frame is preempted far more often than a 1 ms one,
+        # which skews wall-clock ratios of frames of different lengths (one thread: the process's
+        # CPU time is the frame's)
+        a, b, (q1, med, q3) = alternate(lambda: batch_median(ff, 5, CPU), lambda: batch_median(frame, 5, CPU), 10)
         out.append({"scene": "effect_demos", "demo": name, "size": "800x600",
                     "frame_ms": round(sorted(b)[len(b) // 2], 3), "fixed_function_ms": round(sorted(a)[len(a) // 2], 3),
                     "ratio": round(med, 3), "ratio_quartiles": [round(q1, 3), round(q3, 3)], "target": target})

@@ -119,6 +119,8 @@ class EffectPass:
         self.cdeps = {}          # Storage -> [(Shadow, ConstOp)] of its shader constants
         self.direct = None       # Storage -> [callable] writing them into the device (see _direct_writers)
         self.c_bits = {}         # Storage -> its bit in the d3d9emu_fx_upload table (c_ops, c_n)
+        self.c_all = 0           # the bits of that table
+        self.slow_bits = 0       # bits of storages also read through states or Python writers
         self.used = set()        # Storage of every parameter the pass reads
 
     def __repr__(self):
@@ -328,6 +330,9 @@ class ID3DXEffect(Unknown):
         self._source = source            # (data, filename, defines, include) for CloneEffect
         self._skip_text = skip
         self._dirty = set()
+        self._dmask = 0                  # dirty bits of the storages the setters' fast path marks (_bit_of)
+        self._bit_of = {}                # Storage -> its bit (64 at most; storages of no pool)
+        self._storage_of_bit = {}
         self._shader_objects = {}        # id(CompiledShader) -> device shader object
         self._compiled = {}              # (entry, profile, args text) -> CompiledShader
         self._begun = False
@@ -592,6 +597,14 @@ class ID3DXEffect(Unknown):
             for p in todo_all:
                 if p.fast_n:
                     p.fast_owner = self
+                    st = p.store
+                    bit = self._bit_of.get(st)
+                    if bit is None and getattr(st, "key", None) is None and len(self._bit_of) < 64:
+                        # (a pool's shared storage is marked in every effect: the set path)
+                        bit = self._bit_of[st] = 1 << len(self._bit_of)
+                        self._storage_of_bit[bit] = st
+                    if bit is not None:
+                        p.fast_bit = bit
         return own
 
     def _param(self, h, what="parameter"):
@@ -764,9 +777,13 @@ class ID3DXEffect(Unknown):
                 n = hParameter.fast_n
                 if n <= Bytes and _CT_SIZE[type(pData)] >= n:
                     _ffi_memmove(hParameter.fast_dst, pData, n)
-                    st = hParameter.store
-                    for d in st.dirty:
-                        d.add(st)
+                    bit = hParameter.fast_bit
+                    if bit:
+                        self._dmask |= bit
+                    else:
+                        st = hParameter.store
+                        for d in st.dirty:
+                            d.add(st)
                     return _D3D_OK
         except (AttributeError, KeyError, TypeError):
             _ct_size(type(pData))               # known the next time
@@ -855,9 +872,13 @@ class ID3DXEffect(Unknown):
         try:
             if hParameter.fast_owner is self and hParameter.fast_mat and type(pMatrix) is D3DXMATRIX:
                 _ffi_memmove(hParameter.fast_dst, pMatrix, 64)      # D3DXMATRIX is row-major as the storage
-                st = hParameter.store
-                for d in st.dirty:
-                    d.add(st)
+                bit = hParameter.fast_bit
+                if bit:
+                    self._dmask |= bit
+                else:
+                    st = hParameter.store
+                    for d in st.dirty:
+                        d.add(st)
                 return _D3D_OK
         except AttributeError:
             pass
@@ -1166,9 +1187,10 @@ class ID3DXEffect(Unknown):
                     cf = self._direct.file(sh.kind)
                     files[id(cf)] = cf
                     dest = cf.f if sh.regset == L.D3DXRS_FLOAT4 else cf.i if sh.regset == L.D3DXRS_INT4 else cf.b
-                    row = _upload_row(op, dest, ep.c_bits, st)
+                    row = _upload_row(op, dest, self._bit_of.get(st))
                     if row is not None:
                         table.append(row)
+                        ep.c_bits[st] = row[-1]
                         continue
                     w = op.writer(dest)
                     ep.direct.setdefault(st, []).append(w)
@@ -1184,6 +1206,11 @@ class ID3DXEffect(Unknown):
             every = 0
             for bit in ep.c_bits.values():
                 every |= bit
+            ep.c_all = every
+            slow = 0            # storages the pass also reads through states or Python writers
+            for st in set(ep.deps) | set(ep.direct):
+                slow |= self._bit_of.get(st, 0)
+            ep.slow_bits = slow
             if table:
                 ep.direct_all.append(functools.partial(L.d3d9emu_fx_upload, ep.c_ops, ep.c_n, every))
             ep.direct_files = list(files.values())
@@ -1255,6 +1282,7 @@ class ID3DXEffect(Unknown):
         ep = t.passes[Pass]
         self._apply_pass(ep)
         self._dirty.clear()
+        self._dmask = 0
         self._active = ep
         return L.D3D_OK
 
@@ -1262,9 +1290,31 @@ class ID3DXEffect(Unknown):
         """Send the states and constants of the active pass that read parameters changed since
         the pass was applied (nothing outside a pass)."""
         ep = self._active
+        if ep is None:
+            return _D3D_OK
         dirty = self._dirty
-        if ep is None or not dirty:
-            return L.D3D_OK
+        mask = self._dmask
+        if not mask and not dirty:
+            return _D3D_OK
+        self._dmask = 0
+        direct_ok = self._direct is not None and getattr(self._device, "_sb_recording", None) is None
+        if direct_ok and ep.direct is None:
+            self._direct_writers(ep)
+        if mask:
+            # the marked storages the pass reads other than through the C table: to the set
+            slow = mask & ep.slow_bits if direct_ok else mask
+            while slow:
+                low = slow & -slow
+                dirty.add(self._storage_of_bit[low])
+                slow ^= low
+            if direct_ok and not dirty:             # the common case: floats only
+                mask &= ep.c_all
+                if mask:
+                    _fx_upload(ep.c_ops, ep.c_n, mask)
+                    for cf in ep.direct_files:
+                        cf.serial += 1
+                return _D3D_OK
+        mask &= ep.c_all if direct_ok else 0
         deps = ep.deps
         self._lights_dirty = False
         if deps:
@@ -1273,13 +1323,10 @@ class ID3DXEffect(Unknown):
                 if acts:
                     for f in acts:
                         f()
-        if self._direct is not None and getattr(self._device, "_sb_recording", None) is None:
-            if ep.direct is None:
-                self._direct_writers(ep)
+        if direct_ok:
             direct = ep.direct
             bits = ep.c_bits
             wrote = False
-            mask = 0
             for st in dirty:
                 b = bits.get(st)
                 if b is not None:
@@ -1431,17 +1478,13 @@ _ffi_memmove = ffi.memmove
 _fx_upload = L.d3d9emu_fx_upload
 
 
-def _upload_row(op, dest, bits, st):
+def _upload_row(op, dest, bit):
     """The d3d9emu_fx_upload row (dst, src, regs, inner, reg_step, comp_step, bit) of a float
-    ConstOp whose parameter is all floats, its bit taken from `bits` (64 at most a pass), or
-    None to leave the op to its Python writer. Every extent is checked here: C trusts it."""
-    if op.regset != L.D3DXRS_FLOAT4 or op.src is None or op.c0 != 0 or not 0 < op.c1 <= 4:
+    ConstOp whose parameter is all floats and whose storage has a dirty bit (the effect's
+    _bit_of), or None to leave the op to its Python writer. Every extent is checked here: C
+    trusts it."""
+    if bit is None or op.regset != L.D3DXRS_FLOAT4 or op.src is None or op.c0 != 0 or not 0 < op.c1 <= 4:
         return None
-    bit = bits.get(st)
-    if bit is None:
-        if len(bits) >= 64:
-            return None
-        bit = bits[st] = 1 << len(bits)
     regs = op.hi - op.lo
     f32 = op.st.f32
     if op.trans:            # register j = column j: components f32[o + i * cols + j], i < rows
@@ -1452,7 +1495,7 @@ def _upload_row(op, dest, bits, st):
     if not (0 < regs and op.hi <= len(dest) and 0 <= op.o and last < len(f32) and dest.dtype == np.float32
             and dest.flags.c_contiguous and dest.shape[1:] == (4,) and f32.dtype == np.float32
             and f32.flags.c_contiguous):
-        return None         # (a bit assigned above stays: harmless, the storage's other ops may use it)
+        return None
     dst = ffi.cast("float *", dest.ctypes.data) + 4 * op.lo
     src = ffi.cast("float *", f32.ctypes.data) + op.o
     return dst, src, regs, op.c1, reg_step, comp_step, bit

@@ -101,6 +101,7 @@ class EffectParam:
     fast_dst = None      # a cffi char * to its value
     fast_mat = False     # a float4x4
     fast_owner = None    # the ID3DXEffect whose handle it is, where fast_n is set
+    fast_bit = 0         # its storage's dirty bit in that effect (0: marked through Storage.dirty)
 
     def __init__(self, name, semantic, cls, ptype, rows, cols, elements, flags, store, offset, obj_offset,
                  parent=None, full_name=None):

@@ -2,6 +2,7 @@
 CommitChanges, pools. Expectations are Windows behaviour as Wine's dlls/d3dx9_36/tests/effect.c
 records it (the test each block follows is named); the device is a real d3d9emu device whose
 shader calls effect_devices.py logs (and which stands in for the texture calls)."""
+import ctypes
 import glob
 import os
 
@@ -14,6 +15,7 @@ from d3d9emu import (D3DError, D3DERR_INVALIDCALL, D3DFILL_SOLID, D3DFILL_WIREFR
                      D3DTS_WORLDMATRIX, D3DXCreateEffect, D3DXCreateEffectEx, D3DXCreateEffectFromFile,
                      D3DXCreateEffectPool, D3DXERR_INVALIDDATA, D3DXFX_DONOTSAVESHADERSTATE, D3DXFX_DONOTSAVESTATE,
                      D3DXFX_LARGEADDRESSAWARE, D3DXFX_NOT_CLONEABLE, D3DXMATRIX, D3DXSHADER_DEBUG, D3DXVECTOR4,
+                     D3DXCOLOR, D3DXVECTOR3,
                      D3D_OK, E_FAIL, E_NOTIMPL)
 from d3d9emu.hlsl import api as hlsl_api
 from d3d9emu.testing import make_device
@@ -495,6 +497,21 @@ def _direct_run(dev, fx):
     fx.SetFloat("gS", 3.0)
     fx.CommitChanges()
     out.append(_all_registers(dev))
+    # through handles: the setters' fast path (dirty bits), floats, an int and a bool, a
+    # struct member, and a parameter set twice before one CommitChanges
+    h = {n: fx.GetParameterByName(None, n) for n in ("gWVP", "gRow", "gEye", "gS", "gCount", "gOnF", "gL")}
+    fx.SetMatrix(h["gWVP"], D3DXMATRIX(*range(101, 117)))
+    fx.SetMatrix(h["gWVP"], D3DXMATRIX(*range(201, 217)))
+    fx.SetValue(h["gRow"], D3DXMATRIX(*range(301, 317)), 64)
+    fx.SetValue(h["gEye"], D3DXVECTOR3(5, 6, 7), 12)
+    fx.SetValue(h["gS"], ctypes.c_float(-4.5), 4)
+    fx.SetValue(h["gCount"], ctypes.c_int(3), 4)
+    fx.SetValue(h["gOnF"], ctypes.c_int(1), 4)
+    fx.SetValue(fx.GetParameterByName(h["gL"], "col"), D3DXCOLOR(0.5, 0.25, 0.125, 1), 16)
+    fx.CommitChanges()
+    out.append(_all_registers(dev))
+    fx.CommitChanges()                  # nothing changed: nothing written
+    out.append(_all_registers(dev))
     fx.EndPass()
     fx.End()
     return out
@@ -514,7 +531,11 @@ def test_constants_written_into_the_device_match_the_setters():
             assert np.array_equal(x, y)
     # the float constants went through csrc/effect_upload.c's table, the int and bool ones not
     ep = fx_plain.techniques[0].passes[0]
-    assert ep.c_n >= 8 and len(ep.direct) >= 4
+    assert ep.c_n >= 8 and len(ep.direct) >= 4 and ep.slow_bits
+    # the last phase changed registers (the fast path is not a no-op), the one after it nothing
+    runs = _direct_run(plain, fx_plain)
+    assert any(not np.array_equal(x, y) for x, y in zip(runs[2], runs[3]))
+    assert all(np.array_equal(x, y) for x, y in zip(runs[3], runs[4]))
     shaders = plain._shaders
     serial = shaders.vs_consts.serial, shaders.ps_consts.serial
     fx_plain.Begin(0)
