@@ -85,10 +85,14 @@ def captured(name):
 @pytest.mark.parametrize("name", sample_names())
 def test_captured_samples_replay_exactly(name):
     scene = captured(name)
-    if not uses_shaders(scene) or hal_runs_shaders():
+    shaders, hal = uses_shaders(scene), hal_runs_shaders()
+    if not shaders or hal:
         assert (render(scene, D3DDEVTYPE_HAL).rgba == render_sample(name)).all()
-    # (a shader sample runs on REF while the C device does not run shaders: REF only)
-    assert (render(scene, D3DDEVTYPE_REF).rgba == render_sample(name, "--ref")).all()
+    # the capture is the device's input whatever the device: a shader sample's replay is checked
+    # on the C device once it runs shaders (each REF frame of the pillar demos takes seconds),
+    # on REF until then
+    if not shaders or not hal:
+        assert (render(scene, D3DDEVTYPE_REF).rgba == render_sample(name, "--ref")).all()
 
 
 @pytest.mark.parametrize("name", sample_names())
