@@ -15,7 +15,8 @@ import sys
 
 import scenes
 from common import WARMUP, alternate, batch_median, capture_frame, timed  # noqa: F401
-from report import shader_markdown, write_report, write_shader_section
+from report import (EFFECT_SCENES, shader_markdown, write_effects_section, write_report,
+                    write_shader_section)
 from scenes import SCENES, make_device, readback  # noqa: F401  (the names older tools use)
 import speed_error
 
@@ -89,13 +90,17 @@ def shader_report():
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenes", nargs="*", default=list(SCENES))
+    default = [n for n in SCENES if n not in scenes.DEMO_SCENES]      # those are for ab.py's pairs
+    p.add_argument("scenes", nargs="*", default=default)
     p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--threads", default="1,2", help="rasterizer thread counts to run (default 1,2)")
     p.add_argument("--rounds", type=int, default=3,
                    help="times each scene runs per thread count, the counts alternating (default 3)")
     p.add_argument("--report", action="store_true",
                    help="also write bench/REPORT.md and bench/report.png from this run")
+    p.add_argument("--effects-report", action="store_true",
+                   help="run fx_compile, effect_overhead and effect_demos on one thread and rewrite only "
+                        "the effects section of bench/REPORT.md")
     p.add_argument("--shaders", action="store_true",
                    help="only measure the shader scenes against the Gouraud frame (ratios, two threads, "
                         "error against REF) and rewrite REPORT.md's shader section")
@@ -106,6 +111,10 @@ def main(argv=None):
             print(json.dumps(line), flush=True)
         write_shader_section(text)
         return
+    if args.effects_report:
+        if args.scenes == default:
+            args.scenes = list(EFFECT_SCENES)
+        args.threads = "1"
     from d3d9emu.progress import Progress       # a bar on stderr when it is a terminal
     lines = []
     threads = [int(x) for x in args.threads.split(",")]
@@ -130,6 +139,8 @@ def main(argv=None):
             print(json.dumps(line), flush=True)
         speed_error.plot(sweep_lines, os.path.join(HERE, "speed_error.png"))
         write_report(lines, speed_error.markdown(config_lines, sweep_lines), speedups)
+    elif args.effects_report:
+        write_effects_section(lines)
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ bench/peers.py replace those three names in this module to capture a scene's fra
 A frame is Clear + draws + EndScene + the back buffer read into numpy (to_rgba).
 """
 import os
+import time
 import sys
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # numpy's BLAS threads spin on the other core
@@ -422,6 +423,9 @@ def scene_point_light_grid(repeats):
     return out
 
 
+CPU = time.process_time     # effect_overhead's Python loops: the CPU time they took, not the wall
+
+
 def scene_effect_overhead(repeats):
     """1,000 x (SetMatrix + 4 x SetValue + CommitChanges + DrawSubset) inside a pass of the
     textbook's pointlight.fx (book 2's per-object effect loop): the ID3DXEffect's Python cost
@@ -440,7 +444,11 @@ def scene_effect_overhead(repeats):
     worlds = [D3DXMatrixTranslation(None, (k % 40) - 20, (k // 40) - 12, 0) for k in range(1000)]
     objects = [(w, w * vp, D3DXCOLOR(k / 1000, 0.5, 0.25, 1)) for k, w in enumerate(worlds)]
 
+    # each timed function is one pass over the 1,000 objects, Begin to End as a frame draws
+    # them (so bench/ab.py's captured frame is the whole loop too)
     def effect_only():
+        fx.Begin(0)
+        fx.BeginPass(0)
         for w, wvp, c in objects:
             fx.SetMatrix(h_wvp, wvp)
             fx.SetValue(h_amb, c, 16)
@@ -448,8 +456,12 @@ def scene_effect_overhead(repeats):
             fx.SetValue(h_spec, c, 16)
             fx.SetValue(h_world, w, 64)
             fx.CommitChanges()
+        fx.EndPass()
+        fx.End()
 
     def full():
+        fx.Begin(0)
+        fx.BeginPass(0)
         for w, wvp, c in objects:
             fx.SetMatrix(h_wvp, wvp)
             fx.SetValue(h_amb, c, 16)
@@ -458,22 +470,44 @@ def scene_effect_overhead(repeats):
             fx.SetValue(h_world, w, 64)
             fx.CommitChanges()
             box.DrawSubset(0)
+        fx.EndPass()
+        fx.End()
 
+    t_fx = timed(effect_only, repeats, clock=CPU)
     fx.Begin(0)
     fx.BeginPass(0)
-    t_fx = timed(effect_only, repeats)
     try:
         box.DrawSubset(0)
         shader_draw = True
     except D3DError:
         shader_draw = False
-    t_full = timed(full, repeats) if shader_draw else None
     fx.EndPass()
     fx.End()
+    t_full = timed(full, repeats, clock=CPU) if shader_draw else None
     line = {"scene": "effect_overhead", "draws": 1000, "shader_draw": shader_draw,
             "effect_us": round(t_fx / 1000 * 1e6, 2)}
     if shader_draw:
-        line["us_per_draw"] = round(t_full / 1000 * 1e6, 2)
+        ctx, desc = dev._ctx, dev._desc
+
+        def effect_and_c():     # the same loop with DrawSubset's C call alone (the same C work)
+            fx.Begin(0)
+            fx.BeginPass(0)
+            box.DrawSubset(0)
+            for w, wvp, c in objects:
+                fx.SetMatrix(h_wvp, wvp)
+                fx.SetValue(h_amb, c, 16)
+                fx.SetValue(h_dif, c, 16)
+                fx.SetValue(h_spec, c, 16)
+                fx.SetValue(h_world, w, 64)
+                fx.CommitChanges()
+                _lib.d3d9emu_draw(ctx, desc)
+            fx.EndPass()
+            fx.End()
+        t_fc = timed(effect_and_c, repeats, clock=CPU)
+        line["total_us_per_draw"] = round(t_full / 1000 * 1e6, 2)
+        line["c_us_per_draw"] = round((t_fc - t_fx) / 1000 * 1e6, 2)
+        line["draw_python_us"] = round((t_full - t_fc) / 1000 * 1e6, 2)
+        line["us_per_draw"] = round(line["effect_us"] + line["draw_python_us"], 2)      # the Python part
     else:
         dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, D3DXVECTOR3(0, 0, -30), D3DXVECTOR3(0, 0, 0),
                                                         D3DXVECTOR3(0, 1, 0)))
@@ -491,29 +525,34 @@ def scene_effect_overhead(repeats):
         t_c = timed(c_only, repeats)
         line["draw_python_us"] = round((t_api - t_c) / 1000 * 1e6, 2)
         line["us_per_draw"] = round(line["effect_us"] + line["draw_python_us"], 2)
-    fx.Release()
-    return line
+    return line          # (the effect stays alive: bench/ab.py times effect_only after this returns)
 
 
 FX_DIR = os.path.join(os.path.dirname(HERE), "samples", "fx")
 
 
 def scene_fx_compile(repeats):
-    """D3DXCreateEffectFromFile of the lecture's three effects (every pass's shaders compiled;
-    nothing cached between creations): the first creation in the process and the median."""
+    """D3DXCreateEffectFromFile of the lecture's three effects (parse, analyse, compile every
+    pass's shaders): the first creation in the process, the median uncached (the compile
+    cache emptied before each, target 100 ms) and the median of creations the cache serves
+    (cached_ms: preprocessing and building the effect)."""
     import time
+    from d3d9emu.hlsl import api
     dev = make_device(64, 64)
     out = []
     for name in ("pointlight", "spotlight", "phong"):
-        times = []
+        path = os.path.join(FX_DIR, name + ".fx")
+        times, cached = [], []
         for _ in range(max(repeats, 3)):
-            t0 = time.perf_counter()
-            fx, _ = D3DXCreateEffectFromFile(dev, os.path.join(FX_DIR, name + ".fx"), None, None, D3DXSHADER_DEBUG,
-                                             None)
-            times.append(time.perf_counter() - t0)
-            fx.Release()
+            api.clear_cache()
+            for into in (times, cached):
+                t0 = time.perf_counter()
+                fx, _ = D3DXCreateEffectFromFile(dev, path, None, None, D3DXSHADER_DEBUG, None)
+                into.append(time.perf_counter() - t0)
+                fx.Release()
         out.append({"scene": "fx_compile", "effect": name + ".fx", "first_ms": round(times[0] * 1e3, 2),
-                    "median_ms": round(sorted(times)[len(times) // 2] * 1e3, 2)})
+                    "median_ms": round(sorted(times)[len(times) // 2] * 1e3, 2),
+                    "cached_ms": round(sorted(cached)[len(cached) // 2] * 1e3, 2)})
     return out
 
 
@@ -558,11 +597,12 @@ def _fixed_function_teapot():
     dev.SetTransform(D3DTS_VIEW, D3DXMatrixLookAtLH(None, eye, D3DXVECTOR3(0, 0, 0), D3DXVECTOR3(0, 1, 0)))
     dev.SetTransform(D3DTS_PROJECTION, D3DXMatrixPerspectiveFovLH(None, D3DX_PI / 4, 800 / 600, 1, 5000))
 
-    def frame():
+    def frame():            # a book 2 drawScene, as the demo's (Present included)
         dev.Clear(0, None, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, 0xFFEEEEEE, 1.0, 0)
         dev.BeginScene()
         teapot.DrawSubset(0)
         dev.EndScene()
+        dev.Present(None, None, None, None)
         readback(dev)
     return dev, frame
 
@@ -600,7 +640,10 @@ def scene_effect_demos(repeats):
         for f in (frame, ff):
             for _ in range(WARMUP):
                 f()
-        a, b, (q1, med, q3) = alternate(lambda: batch_median(ff, 5), lambda: batch_median(frame, 5), 10)
+        # CPU time: on a shared machine a 2.5 ms frame is preempted far more often than a 1 ms one,
+        # which skews wall-clock ratios of frames of different lengths (one thread: the process's
+        # CPU time is the frame's)
+        a, b, (q1, med, q3) = alternate(lambda: batch_median(ff, 5, CPU), lambda: batch_median(frame, 5, CPU), 10)
         out.append({"scene": "effect_demos", "demo": name, "size": "800x600",
                     "frame_ms": round(sorted(b)[len(b) // 2], 3), "fixed_function_ms": round(sorted(a)[len(a) // 2], 3),
                     "ratio": round(med, 3), "ratio_quartiles": [round(q1, 3), round(q3, 3)], "target": target})
@@ -608,9 +651,29 @@ def scene_effect_demos(repeats):
     return out
 
 
+def _one_frame_scene(name, make):
+    def scene(repeats):
+        frame = make()
+        t = timed(frame, repeats)
+        return {"scene": name, "size": "800x600", "frame_ms": round(t * 1e3, 3)}
+    scene.__doc__ = "One frame of %s (for bench/ab.py SCENE --scene-b OTHER)." % name
+    return scene
+
+
+# The effect demos' frames and their fixed-function twins one by one, so that bench/ab.py can
+# time a pair in turns: ab.py grid_gouraud --scene-b demo_point_light, ab.py teapot_gouraud
+# --scene-b demo_phong (effect_demos measures the same ratios in one process).
+DEMO_SCENES = {
+    "demo_point_light": _one_frame_scene("demo_point_light", lambda: _demo("point_light_demo", "PointLightDemo")[1]),
+    "demo_spot_light": _one_frame_scene("demo_spot_light", lambda: _demo("spot_light_demo", "SpotlightDemo")[1]),
+    "demo_phong": _one_frame_scene("demo_phong", lambda: _demo("phong_demo", "PhongDemo")[1]),
+    "grid_gouraud": _one_frame_scene("grid_gouraud", lambda: _fixed_function_grid()[1]),
+    "teapot_gouraud": _one_frame_scene("teapot_gouraud", lambda: _fixed_function_teapot()[1]),
+}
+
 SCENES = {"color_cube": scene_color_cube, "fill": scene_fill, "point_light": scene_point_light,
           "point_light_phong": scene_point_light_phong, "point_light_vs": scene_point_light_vs,
           "point_light_ps": scene_point_light_ps, "tiny_tris": scene_tiny_tris,
           "draw_overhead": scene_draw_overhead, "lit_vertices": scene_lit_vertices,
           "point_light_grid": scene_point_light_grid, "effect_overhead": scene_effect_overhead,
-          "fx_compile": scene_fx_compile, "effect_demos": scene_effect_demos}
+          "fx_compile": scene_fx_compile, "effect_demos": scene_effect_demos, **DEMO_SCENES}

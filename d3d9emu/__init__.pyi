@@ -71,6 +71,12 @@ D3DCREATE_MULTITHREADED: int
 D3DCREATE_NOWINDOWCHANGES: int
 D3DCREATE_PUREDEVICE: int
 D3DCREATE_SOFTWARE_VERTEXPROCESSING: int
+D3DCUBEMAP_FACE_NEGATIVE_X: int
+D3DCUBEMAP_FACE_NEGATIVE_Y: int
+D3DCUBEMAP_FACE_NEGATIVE_Z: int
+D3DCUBEMAP_FACE_POSITIVE_X: int
+D3DCUBEMAP_FACE_POSITIVE_Y: int
+D3DCUBEMAP_FACE_POSITIVE_Z: int
 D3DCULL_CCW: int
 D3DCULL_CW: int
 D3DCULL_NONE: int
@@ -200,6 +206,12 @@ D3DFMT_D24X4S4: int
 D3DFMT_D24X8: int
 D3DFMT_D32: int
 D3DFMT_D32F_LOCKABLE: int
+D3DFMT_DXT1: int
+D3DFMT_DXT2: int
+D3DFMT_DXT3: int
+D3DFMT_DXT4: int
+D3DFMT_DXT5: int
+D3DFMT_FROM_FILE: int
 D3DFMT_G16R16: int
 D3DFMT_G16R16F: int
 D3DFMT_G32R32F: int
@@ -316,10 +328,12 @@ D3DPOOL_DEFAULT: int
 D3DPOOL_MANAGED: int
 D3DPOOL_SCRATCH: int
 D3DPOOL_SYSTEMMEM: int
+D3DPRASTERCAPS_ANISOTROPY: int
 D3DPRASTERCAPS_DEPTHBIAS: int
 D3DPRASTERCAPS_DITHER: int
 D3DPRASTERCAPS_FOGTABLE: int
 D3DPRASTERCAPS_FOGVERTEX: int
+D3DPRASTERCAPS_MIPMAPLODBIAS: int
 D3DPRASTERCAPS_SCISSORTEST: int
 D3DPRASTERCAPS_WBUFFER: int
 D3DPRASTERCAPS_ZBUFFERLESSHSR: int
@@ -350,6 +364,41 @@ D3DPSHADECAPS_ALPHAGOURAUDBLEND: int
 D3DPSHADECAPS_COLORGOURAUDRGB: int
 D3DPSHADECAPS_FOGGOURAUD: int
 D3DPSHADECAPS_SPECULARGOURAUDRGB: int
+D3DPTADDRESSCAPS_BORDER: int
+D3DPTADDRESSCAPS_CLAMP: int
+D3DPTADDRESSCAPS_INDEPENDENTUV: int
+D3DPTADDRESSCAPS_MIRROR: int
+D3DPTADDRESSCAPS_MIRRORONCE: int
+D3DPTADDRESSCAPS_WRAP: int
+D3DPTEXTURECAPS_ALPHA: int
+D3DPTEXTURECAPS_ALPHAPALETTE: int
+D3DPTEXTURECAPS_CUBEMAP: int
+D3DPTEXTURECAPS_CUBEMAP_POW2: int
+D3DPTEXTURECAPS_MIPCUBEMAP: int
+D3DPTEXTURECAPS_MIPMAP: int
+D3DPTEXTURECAPS_MIPVOLUMEMAP: int
+D3DPTEXTURECAPS_NONPOW2CONDITIONAL: int
+D3DPTEXTURECAPS_NOPROJECTEDBUMPENV: int
+D3DPTEXTURECAPS_PERSPECTIVE: int
+D3DPTEXTURECAPS_POW2: int
+D3DPTEXTURECAPS_PROJECTED: int
+D3DPTEXTURECAPS_SQUAREONLY: int
+D3DPTEXTURECAPS_TEXREPEATNOTSCALEDBYSIZE: int
+D3DPTEXTURECAPS_VOLUMEMAP: int
+D3DPTEXTURECAPS_VOLUMEMAP_POW2: int
+D3DPTFILTERCAPS_CONVOLUTIONMONO: int
+D3DPTFILTERCAPS_MAGFANISOTROPIC: int
+D3DPTFILTERCAPS_MAGFGAUSSIANQUAD: int
+D3DPTFILTERCAPS_MAGFLINEAR: int
+D3DPTFILTERCAPS_MAGFPOINT: int
+D3DPTFILTERCAPS_MAGFPYRAMIDALQUAD: int
+D3DPTFILTERCAPS_MINFANISOTROPIC: int
+D3DPTFILTERCAPS_MINFGAUSSIANQUAD: int
+D3DPTFILTERCAPS_MINFLINEAR: int
+D3DPTFILTERCAPS_MINFPOINT: int
+D3DPTFILTERCAPS_MINFPYRAMIDALQUAD: int
+D3DPTFILTERCAPS_MIPFLINEAR: int
+D3DPTFILTERCAPS_MIPFPOINT: int
 D3DPT_LINELIST: int
 D3DPT_LINESTRIP: int
 D3DPT_POINTLIST: int
@@ -756,6 +805,11 @@ D3DTSS_COLORARG2: int
 D3DTSS_COLOROP: int
 D3DTSS_CONSTANT: int
 D3DTSS_RESULTARG: int
+D3DTSS_TCI_CAMERASPACENORMAL: int
+D3DTSS_TCI_CAMERASPACEPOSITION: int
+D3DTSS_TCI_CAMERASPACEREFLECTIONVECTOR: int
+D3DTSS_TCI_PASSTHRU: int
+D3DTSS_TCI_SPHEREMAP: int
 D3DTSS_TEXCOORDINDEX: int
 D3DTSS_TEXTURETRANSFORMFLAGS: int
 D3DTS_PROJECTION: int
@@ -833,6 +887,7 @@ D3DVTXPCAPS_LOCALVIEWER: int
 D3DVTXPCAPS_MATERIALSOURCE7: int
 D3DVTXPCAPS_POSITIONALLIGHTS: int
 D3DVTXPCAPS_TEXGEN: int
+D3DVTXPCAPS_TEXGEN_SPHEREMAP: int
 D3DWRAPCOORD_0: int
 D3DWRAPCOORD_1: int
 D3DWRAPCOORD_2: int
@@ -937,11 +992,30 @@ D3DXSHADER_SKIPOPTIMIZATION: int
 D3DXSHADER_SKIPVALIDATION: int
 D3DXSHADER_USE_LEGACY_D3DX9_31_DLL: int
 D3DX_1BYPI: float
+D3DX_DEFAULT: int
+D3DX_DEFAULT_NONPOW2: int
+D3DX_FILTER_BOX: int
+D3DX_FILTER_DITHER: int
+D3DX_FILTER_DITHER_DIFFUSION: int
+D3DX_FILTER_LINEAR: int
+D3DX_FILTER_MIRROR: int
+D3DX_FILTER_MIRROR_U: int
+D3DX_FILTER_MIRROR_V: int
+D3DX_FILTER_MIRROR_W: int
+D3DX_FILTER_NONE: int
+D3DX_FILTER_POINT: int
+D3DX_FILTER_SRGB: int
+D3DX_FILTER_SRGB_IN: int
+D3DX_FILTER_SRGB_OUT: int
+D3DX_FILTER_TRIANGLE: int
+D3DX_FROM_FILE: int
 D3DX_PARAMETER_ANNOTATION: int
 D3DX_PARAMETER_LITERAL: int
 D3DX_PARAMETER_SHARED: int
 D3DX_PI: float
 D3DX_SDK_VERSION: int
+D3DX_SKIP_DDS_MIP_LEVELS_MASK: int
+D3DX_SKIP_DDS_MIP_LEVELS_SHIFT: int
 D3DZB_FALSE: int
 D3DZB_TRUE: int
 D3DZB_USEW: int
@@ -1525,6 +1599,19 @@ class D3DLOCKED_RECT:
     (rows of Pitch bytes) of the surface memory - zero copy."""
     def __init__(self, pitch: Any, bits: Any) -> None: ...
     def __repr__(self) -> Any: ...
+
+class D3DXIMAGE_INFO(Structure):
+    """D3D9 D3DXIMAGE_INFO"""
+    Width: int
+    Height: int
+    Depth: int
+    MipLevels: int
+    Format: int
+    ResourceType: int
+    ImageFileFormat: int
+    def __init__(self, *args: Any, **kwargs: Any) -> None: ...
+    def __repr__(self) -> Any: ...
+    def __setattr__(self, name: Any, value: Any) -> Any: ...
 
 class ID3DXBuffer:
     """``GetBufferPointer()`` returns the bytes (a writable ``bytearray`` view of the buffer's
@@ -2668,6 +2755,9 @@ class IDirect3DDevice9:
         
         Clear the render target, depth and stencil within the viewport."""
         ...
+    def CreateCubeTexture(self, EdgeLength: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any, pSharedHandle: Any = ...) -> Any:
+        """-> IDirect3DCubeTexture9 of six EdgeLength x EdgeLength faces."""
+        ...
     def CreateDepthStencilSurface(self, Width: int, Height: int, Format: int, MultiSample: int = ..., MultisampleQuality: int = ..., Discard: int = ..., pSharedHandle: Any = ...) -> IDirect3DSurface9:
         """D3D9: HRESULT CreateDepthStencilSurface(UINT Width, UINT Height, D3DFORMAT Format, D3DMULTISAMPLE_TYPE MultiSample, DWORD MultisampleQuality, BOOL Discard, [out] IDirect3DSurface9** ppSurface, HANDLE* pSharedHandle)
         Python: CreateDepthStencilSurface(Width, Height, Format, MultiSample, MultisampleQuality, Discard, pSharedHandle) -> IDirect3DSurface9"""
@@ -2696,6 +2786,9 @@ class IDirect3DDevice9:
         
         -> IDirect3DStateBlock9 holding the D3DSBT_ALL, PIXELSTATE or VERTEXSTATE states,
         captured now."""
+        ...
+    def CreateTexture(self, Width: Any, Height: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any, pSharedHandle: Any = ...) -> Any:
+        """-> IDirect3DTexture9 (Levels 0: the whole chain down to 1x1)."""
         ...
     def CreateVertexBuffer(self, Length: int, Usage: int, FVF: int, Pool: int, pSharedHandle: Any = ...) -> IDirect3DVertexBuffer9:
         """D3D9: HRESULT CreateVertexBuffer(UINT Length, DWORD Usage, DWORD FVF, D3DPOOL Pool, [out] IDirect3DVertexBuffer9** ppVertexBuffer, HANDLE* pSharedHandle)
@@ -2840,6 +2933,7 @@ class IDirect3DDevice9:
         
         Copy a render target into a SYSTEMMEM surface of the same size and format (§9)."""
         ...
+    def GetSamplerState(self, Sampler: Any, Type: Any) -> Any: ...
     def GetScissorRect(self) -> RECT:
         """D3D9: HRESULT GetScissorRect([out] RECT* pRect)
         Python: GetScissorRect() -> RECT"""
@@ -2854,6 +2948,10 @@ class IDirect3DDevice9:
         
         -> (vertex buffer or None, OffsetInBytes, Stride)."""
         ...
+    def GetTexture(self, Stage: Any) -> Any:
+        """The texture bound to sampler Stage, with a reference added, or None."""
+        ...
+    def GetTextureStageState(self, Stage: Any, Type: Any) -> Any: ...
     def GetTransform(self, State: int) -> D3DMATRIX:
         """D3D9: HRESULT GetTransform(D3DTRANSFORMSTATETYPE State, [out] D3DMATRIX* pMatrix)
         Python: GetTransform(State) -> D3DMATRIX"""
@@ -3004,6 +3102,7 @@ class IDirect3DDevice9:
         Bind a render target; like D3D9, this resets the viewport and the scissor rectangle
         to the whole new target."""
         ...
+    def SetSamplerState(self, Sampler: Any, Type: Any, Value: Any) -> Any: ...
     def SetScissorRect(self, pRect: RECT | None) -> int:
         """D3D9: HRESULT SetScissorRect(CONST RECT* pRect)
         Python: SetScissorRect(pRect) -> D3D_OK"""
@@ -3015,6 +3114,13 @@ class IDirect3DDevice9:
     def SetStreamSource(self, StreamNumber: int, pStreamData: IDirect3DVertexBuffer9 | None, OffsetInBytes: int, Stride: int) -> int:
         """D3D9: HRESULT SetStreamSource(UINT StreamNumber, IDirect3DVertexBuffer9* pStreamData, UINT OffsetInBytes, UINT Stride)
         Python: SetStreamSource(StreamNumber, pStreamData, OffsetInBytes, Stride) -> D3D_OK"""
+        ...
+    def SetTexture(self, Stage: Any, pTexture: Any) -> Any:
+        """Bind a texture to sampler Stage (0..15, D3DDMAPSAMPLER, D3DVERTEXTEXTURESAMPLER0..3);
+        None unbinds. Binding does not add a reference (Wine device.c test_refcount)."""
+        ...
+    def SetTextureStageState(self, Stage: Any, Type: Any, Value: Any) -> Any:
+        """A D3DTSS_* state of texture stage Stage (0..7); d3d9emu/texstages.py."""
         ...
     def SetTransform(self, State: int, pMatrix: D3DMATRIX | None) -> int:
         """D3D9: HRESULT SetTransform(D3DTRANSFORMSTATETYPE State, CONST D3DMATRIX* pMatrix)
@@ -3058,6 +3164,7 @@ class IDirect3DDevice9:
         """D3D9: HRESULT TestCooperativeLevel()
         Python: TestCooperativeLevel() -> D3D_OK"""
         ...
+    def UpdateTexture(self, pSourceTexture: Any, pDestinationTexture: Any) -> Any: ...
     def __del__(self) -> Any: ...
     def __init__(self, d3d: Any, devtype: Any, hwnd: Any, flags: Any, pp: Any) -> None: ...
     def capture_frames(self, folder: Any) -> Any:
@@ -3404,6 +3511,142 @@ class IDirect3DPixelShader9:
     def released(self) -> Any: ...
     @property
     def version(self) -> Any: ...
+
+class IDirect3DBaseTexture9:
+    """What every texture type shares: levels, LOD, the autogen filter, priority."""
+    def AddRef(self) -> Any:
+        """D3D9: ULONG AddRef()
+        Python: AddRef() -> int"""
+        ...
+    def GenerateMipSubLevels(self) -> Any:
+        """Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
+        ...
+    def GetAutoGenFilterType(self) -> Any: ...
+    def GetDevice(self) -> Any: ...
+    def GetLOD(self) -> Any: ...
+    def GetLevelCount(self) -> Any: ...
+    def GetPriority(self) -> Any: ...
+    def GetType(self) -> Any: ...
+    def PreLoad(self) -> Any: ...
+    def QueryInterface(self, riid: Any = ...) -> Any:
+        """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
+        Python: QueryInterface(riid) -> Any"""
+        ...
+    def Release(self) -> Any:
+        """D3D9: ULONG Release()
+        Python: Release() -> int"""
+        ...
+    def SetAutoGenFilterType(self, FilterType: Any) -> Any: ...
+    def SetLOD(self, LODNew: Any) -> Any:
+        """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
+        D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
+        ...
+    def SetPriority(self, PriorityNew: Any) -> Any: ...
+    def __init__(self) -> None: ...
+    def __repr__(self) -> Any: ...
+    @property
+    def format(self) -> Any: ...
+    @property
+    def released(self) -> Any: ...
+    def sampling_levels(self, face: Any = ...) -> Any:
+        """The level surfaces the devices sample, the whole chain (an autogen texture's hidden
+        levels rebuilt first if level 0 changed)."""
+        ...
+
+class IDirect3DTexture9(IDirect3DBaseTexture9):
+    """What every texture type shares: levels, LOD, the autogen filter, priority."""
+    def AddDirtyRect(self, pDirtyRect: Any = ...) -> Any: ...
+    def AddRef(self) -> Any:
+        """D3D9: ULONG AddRef()
+        Python: AddRef() -> int"""
+        ...
+    def GenerateMipSubLevels(self) -> Any:
+        """Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
+        ...
+    def GetAutoGenFilterType(self) -> Any: ...
+    def GetDevice(self) -> Any: ...
+    def GetLOD(self) -> Any: ...
+    def GetLevelCount(self) -> Any: ...
+    def GetLevelDesc(self, Level: Any) -> Any: ...
+    def GetPriority(self) -> Any: ...
+    def GetSurfaceLevel(self, Level: Any) -> Any: ...
+    def GetType(self) -> Any: ...
+    def LockRect(self, Level: Any, pRect: Any = ..., Flags: Any = ...) -> Any:
+        """-> D3DLOCKED_RECT of level Level: Pitch and pBits, a writable numpy uint8 view
+        (rows of Pitch bytes; rows of 4x4 blocks for DXT) - zero copy."""
+        ...
+    def PreLoad(self) -> Any: ...
+    def QueryInterface(self, riid: Any = ...) -> Any:
+        """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
+        Python: QueryInterface(riid) -> Any"""
+        ...
+    def Release(self) -> Any:
+        """D3D9: ULONG Release()
+        Python: Release() -> int"""
+        ...
+    def SetAutoGenFilterType(self, FilterType: Any) -> Any: ...
+    def SetLOD(self, LODNew: Any) -> Any:
+        """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
+        D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
+        ...
+    def SetPriority(self, PriorityNew: Any) -> Any: ...
+    def UnlockRect(self, Level: Any) -> Any: ...
+    def __init__(self, device: Any, Width: Any, Height: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any) -> None: ...
+    def __repr__(self) -> Any: ...
+    @property
+    def format(self) -> Any: ...
+    @property
+    def released(self) -> Any: ...
+    def sampling_levels(self, face: Any = ...) -> Any:
+        """The level surfaces the devices sample, the whole chain (an autogen texture's hidden
+        levels rebuilt first if level 0 changed)."""
+        ...
+
+class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
+    """Six square faces (D3DCUBEMAP_FACE_POSITIVE_X .. NEGATIVE_Z), each a mip chain."""
+    def AddDirtyRect(self, FaceType: Any, pDirtyRect: Any = ...) -> Any: ...
+    def AddRef(self) -> Any:
+        """D3D9: ULONG AddRef()
+        Python: AddRef() -> int"""
+        ...
+    def GenerateMipSubLevels(self) -> Any:
+        """Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
+        ...
+    def GetAutoGenFilterType(self) -> Any: ...
+    def GetCubeMapSurface(self, FaceType: Any, Level: Any) -> Any: ...
+    def GetDevice(self) -> Any: ...
+    def GetLOD(self) -> Any: ...
+    def GetLevelCount(self) -> Any: ...
+    def GetLevelDesc(self, Level: Any) -> Any: ...
+    def GetPriority(self) -> Any: ...
+    def GetType(self) -> Any: ...
+    def LockRect(self, FaceType: Any, Level: Any, pRect: Any = ..., Flags: Any = ...) -> Any: ...
+    def PreLoad(self) -> Any: ...
+    def QueryInterface(self, riid: Any = ...) -> Any:
+        """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
+        Python: QueryInterface(riid) -> Any"""
+        ...
+    def Release(self) -> Any:
+        """D3D9: ULONG Release()
+        Python: Release() -> int"""
+        ...
+    def SetAutoGenFilterType(self, FilterType: Any) -> Any: ...
+    def SetLOD(self, LODNew: Any) -> Any:
+        """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
+        D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
+        ...
+    def SetPriority(self, PriorityNew: Any) -> Any: ...
+    def UnlockRect(self, FaceType: Any, Level: Any) -> Any: ...
+    def __init__(self, device: Any, EdgeLength: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any) -> None: ...
+    def __repr__(self) -> Any: ...
+    @property
+    def format(self) -> Any: ...
+    @property
+    def released(self) -> Any: ...
+    def sampling_levels(self, face: Any = ...) -> Any:
+        """The level surfaces the devices sample, the whole chain (an autogen texture's hidden
+        levels rebuilt first if level 0 changed)."""
+        ...
 
 def D3DCOLOR_ARGB(a: int, r: int, g: int, b: int) -> int | D3DXCOLOR:
     """D3D9: D3DCOLOR D3DCOLOR_ARGB(BYTE a, BYTE r, BYTE g, BYTE b)
@@ -4391,6 +4634,63 @@ def D3DXCreateEffectPool() -> ID3DXEffectPool:
     
     A new ID3DXEffectPool (the out-parameter returned)."""
     ...
+
+def D3DXCreateTextureFromFile(pDevice: Any, pSrcFile: Any) -> Any:
+    """-> IDirect3DTexture9 from an image file (BMP, PNG, JPEG, TGA, DDS, ...): the image's
+    size rounded up to powers of two, the whole mip chain, D3DPOOL_MANAGED."""
+    ...
+
+def D3DXCreateTextureFromFileEx(pDevice: Any, pSrcFile: Any, Width: Any, Height: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any, Filter: Any, MipFilter: Any, ColorKey: Any, pSrcInfo: Any = ..., pPalette: Any = ...) -> Any:
+    """-> IDirect3DTexture9. pSrcInfo, when a D3DXIMAGE_INFO, is filled with the file's
+    description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
+    ...
+
+def D3DXCreateTextureFromFileInMemory(pDevice: Any, pSrcData: Any, SrcDataSize: Any) -> Any: ...
+
+def D3DXCreateTextureFromFileInMemoryEx(pDevice: Any, pSrcData: Any, SrcDataSize: Any, Width: Any, Height: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any, Filter: Any, MipFilter: Any, ColorKey: Any, pSrcInfo: Any = ..., pPalette: Any = ...) -> Any: ...
+
+def D3DXCreateCubeTextureFromFile(pDevice: Any, pSrcFile: Any) -> Any:
+    """-> IDirect3DCubeTexture9 from a DDS cube map."""
+    ...
+
+def D3DXCreateCubeTextureFromFileEx(pDevice: Any, pSrcFile: Any, Size: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any, Filter: Any, MipFilter: Any, ColorKey: Any, pSrcInfo: Any = ..., pPalette: Any = ...) -> Any: ...
+
+def D3DXCreateCubeTextureFromFileInMemory(pDevice: Any, pSrcData: Any, SrcDataSize: Any) -> Any: ...
+
+def D3DXCreateTexture(pDevice: Any, Width: Any, Height: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any) -> Any:
+    """-> IDirect3DTexture9 after D3DXCheckTextureRequirements' adjustments."""
+    ...
+
+def D3DXCreateCubeTexture(pDevice: Any, Size: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any) -> Any: ...
+
+def D3DXCheckTextureRequirements(pDevice: Any, pWidth: Any, pHeight: Any, pNumMipLevels: Any, Usage: Any, pFormat: Any, Pool: Any) -> Any:
+    """-> (width, height, levels, format) D3DXCreateTexture would use for the requested
+    values (D3DX's in/out parameters, returned)."""
+    ...
+
+def D3DXFilterTexture(pBaseTexture: Any, pPalette: Any, SrcLevel: Any, Filter: Any) -> Any:
+    """Rebuild every level below SrcLevel (D3DX_DEFAULT: 0) from the one above it with Filter
+    (D3DX_DEFAULT: BOX)."""
+    ...
+
+def D3DXFillTexture(pTexture: Any, pFunction: Any, pData: Any = ...) -> Any:
+    """Fill every level of a texture from a Python function called once per texel as
+    ``pFunction(pOut, pTexCoord, pTexelSize, pData)``: pTexCoord (a D3DXVECTOR2) is the texel's
+    centre ((x + 0.5) / width, (y + 0.5) / height) and pTexelSize (1 / width, 1 / height); the
+    function writes the colour (r, g, b, a) into pOut (a D3DXVECTOR4), as the C callback does."""
+    ...
+
+def D3DXSaveTextureToFile(pDestFile: Any, DestFormat: Any, pSrcTexture: Any, pSrcPalette: Any = ...) -> Any:
+    """Save a texture: DDS keeps every level (and face) in the texture's format; the other
+    formats (PNG, BMP, JPG, TGA, PPM) save level 0 (a cube map's first face) as
+    D3DXSaveSurfaceToFile does."""
+    ...
+
+def D3DXGetImageInfoFromFile(pSrcFile: Any) -> Any:
+    """-> D3DXIMAGE_INFO of an image file."""
+    ...
+
+def D3DXGetImageInfoFromFileInMemory(pSrcData: Any, SrcDataSize: Any) -> Any: ...
 
 def DirectInput8Create(hinst: Any, dwVersion: int, riidltf: Any, pUnkOuter: Any = ...) -> Any:
     """D3D9: HRESULT DirectInput8Create(HINSTANCE hinst, DWORD dwVersion, REFIID riidltf, [out] LPVOID* ppvOut, LPUNKNOWN punkOuter)

@@ -27,7 +27,7 @@ from .hresult import D3DError, invalid_call
 from .ref import RefBackend
 from .resource import Unknown
 from .shader.objects import IDirect3DPixelShader9, IDirect3DVertexShader9, ShaderBindings, create_shader
-from .samplers import SamplerBindings, check_hal_draw
+from .samplers import SamplerBindings, program_samples_textures, check_hal_draw
 from .texstages import TextureStages
 from . import texture_groups  # noqa: F401  (registers the texture state-block groups)
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
@@ -304,6 +304,9 @@ class IDirect3DDevice9(Unknown):
         st = self._state
         decl = self._decl
         uses_vs = sh.vs is not None and not decl.pretransformed
+        for shader in (sh.vs if uses_vs else None, sh.ps if not colors else None):
+            if shader is not None and shader._hal is None:
+                check_hal_draw(self)          # a program that samples textures: E_NOTIMPL, said why
         vs = sh.vs._hal.variant(sh.vs_consts.i) if uses_vs else None
         ps = sh.ps._hal.variant(sh.ps_consts.i) if sh.ps is not None and not colors else None
         if vs is None and ps is None:
@@ -1422,6 +1425,11 @@ class IDirect3DDevice9(Unknown):
         """On the C device, lower the shader to the VM once (d3d9emu/vm); a program the VM
         cannot hold (D3DError) is refused at creation."""
         if self._backend is None:
+            if program_samples_textures(shader.program):
+                # accepted as D3D9 does; the C device refuses drawing with it until it samples
+                # textures (samplers.check_hal_draw), the reference device runs it
+                shader._hal = None
+                return shader
             try:
                 shader._hal = HalShader(shader.program, shader.info)
             except BaseException:

@@ -141,7 +141,7 @@ class SamplerBindings:
 _TEXTURE_OPS = None
 
 
-def _samples_textures(program):
+def program_samples_textures(program):
     """Whether a shader program has a texture-sampling instruction."""
     global _TEXTURE_OPS
     if _TEXTURE_OPS is None:
@@ -159,7 +159,7 @@ def sampling_reason(device):
     from .texstages import used_stages
     sh = device._shaders
     for program in (sh.vs.program if sh.vs is not None else None, sh.ps.program if sh.ps is not None else None):
-        if program is not None and _samples_textures(program):
+        if program is not None and program_samples_textures(program):
             return "this draw's shader samples a texture"
     if sh.ps is None:
         for stage, reads in used_stages(device):

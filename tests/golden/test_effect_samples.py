@@ -2,9 +2,8 @@
 what a person checks at a glance (README.md's samples table), and every demo against the
 lecture's equations evaluated independently in numpy float64 at thousands of pixels
 (demo_truth.py: rays from the eye, world-space barycentrics, the equations per vertex or per
-pixel as the demo's effect computes them).
-
-The shaders run on the reference device until the C device's shader VM lands."""
+pixel as the demo's effect computes them), on the C device and the reference device, and the
+two devices' frames against each other. The golden images are the C device's frames."""
 import os
 import sys
 
@@ -18,6 +17,11 @@ sys.path.insert(0, os.path.dirname(__file__))
 from demo_truth import (Camera, Mesh, cast, directional, grid_mesh, mesh_arrays, normalize,  # noqa: E402
                         per_pixel_pixels, per_vertex_pixels, point_light, to8)
 
+
+# The multi-frame runs check the framework's clock, input and resize paths, which do not depend
+# on the device: on the C device alone (the reference device's frames of the same scenes are
+# checked by the single-frame tests; each of its frames of the pillars scene takes seconds).
+ON_HAL = pytest.mark.hal_only("the framework's paths; REF's frames are checked by the single-frame tests")
 
 _FRAMES = {}
 
@@ -149,11 +153,12 @@ def test_point_light_demo(matches_golden, frame):
     assert img[5:80, 5:200, :3].min() == 0
 
 
+@ON_HAL
 def test_point_light_demo_animated(frame):
-    """Three frames of 0.5 s with the mouse moving 20 units a frame, in a 400x300 window: the
-    light at z = 25 sin(1.5), the camera turned by 3 x 20/100 rad; the resize goes through
+    """Two frames of 0.75 s with the mouse moving 30 units a frame, in a 400x300 window: the
+    light at z = 25 sin(1.5), the camera turned by 2 x 30/100 rad; the resize goes through
     WM_EXITSIZEMOVE (onLostDevice, Reset, onResetDevice rebuilding the projection)."""
-    img = frame("point_light_demo", "--frames", "3", "--dt", "0.5", "--orbit", "20", "--size", "400x300")
+    img = frame("point_light_demo", "--frames", "2", "--dt", "0.75", "--orbit", "30", "--size", "400x300")
     assert img.shape[:2] == (300, 400)
     point_light_truth(img, theta=1.2 * np.pi + 0.6, light_z=25.0 * np.sin(1.5), min_safe=2500)
 
@@ -185,6 +190,7 @@ def test_spot_light_demo(matches_golden, frame):
     assert g == 255 and r > 150 and r == b
 
 
+@ON_HAL
 def test_spot_light_demo_key_g(frame):
     """G held for two frames of 0.2 s: the spot power rises by 25 dt a frame, to 26."""
     dinput.script.press(DIK_G)
@@ -295,6 +301,7 @@ def test_colored_cube_demo(matches_golden, frame):
     assert np.abs(ff[m][:, :3].astype(int) - img[m][:, :3]).max() <= 1
 
 
+@ON_HAL
 def test_colored_waves_demo(matches_golden, frame):
     """Wireframe lines carry their end vertices' colours: at each grid vertex that projects
     within 0.1 px of a pixel centre, with no other vertex within 4 px on screen, the pixel shows
@@ -325,3 +332,23 @@ def test_colored_waves_demo(matches_golden, frame):
     assert match.mean() >= 0.9, match.mean()
     # black, blue, green and red vertices among them (yellow, |y| > 1, is rare)
     assert set(band[sel][match]) >= {0, 1, 2, 3}
+
+
+# ---------------------------------------------------------------- HAL against REF
+@pytest.mark.parametrize("name", ["point_light_demo", "spot_light_demo", "phong_demo", "specular_demo",
+                                  "diffuse_demo", "ambient_diffuse_demo", "colored_cube_demo"])
+def test_the_c_device_draws_the_reference_frame(name):
+    """The same demo frame on the C device (the VM, float32) and on the reference device
+    (float64): within 1/255 everywhere, and off by one at very few pixels (a colour or a vertex
+    output at a rounding boundary). The frames come from the tests above when they ran."""
+    from d3d9emu import D3DDEVTYPE_HAL, D3DDEVTYPE_REF
+    import golden
+    frames = []
+    for devtype, extra in ((D3DDEVTYPE_HAL, ()), (D3DDEVTYPE_REF, ("--ref",))):
+        key = (devtype, name)
+        if key not in _FRAMES:
+            _FRAMES[key] = golden.render_sample(name, *extra)
+        frames.append(_FRAMES[key][..., :3].astype(np.int64))
+    diff = np.abs(frames[0] - frames[1]).max(-1)
+    assert diff.max() <= 1, (name, diff.max(), np.argwhere(diff > 1)[:5])
+    assert (diff > 0).mean() < 1e-4, (name, int((diff > 0).sum()))

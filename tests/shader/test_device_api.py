@@ -82,6 +82,23 @@ def test_texture_instructions_the_devices_do_not_run_are_refused(device):
     assert e.value.hr == D3DERR_INVALIDCALL and "not supported yet" in e.value.message
 
 
+def test_a_sampling_shader_is_created_on_the_c_device_and_its_draw_refused_until_it_samples():
+    from d3d9emu import D3DFVF_XYZRHW, D3DPT_TRIANGLELIST, E_NOTIMPL
+    from d3d9emu.testing import hal_samples_textures
+    if hal_samples_textures():
+        pytest.skip("the C device samples textures: the textured draws are tested on it")
+    dev = make_device(8, 8)
+    ps = dev.CreatePixelShader(asm("ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nmov oC0, r0\n"))
+    dev.SetPixelShader(ps)
+    dev.SetFVF(D3DFVF_XYZRHW)
+    quad = np.array([[0, 0, 0.5, 1], [8, 0, 0.5, 1], [0, 8, 0.5, 1]], np.float32)
+    with pytest.raises(D3DError) as e:
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, quad, 16)
+    assert e.value.hr == E_NOTIMPL and "does not sample textures yet" in e.value.message
+    dev.SetPixelShader(None)                        # the device still draws
+    dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 1, quad, 16)
+
+
 def test_refcounts_as_windows_reports_them(device):
     # Wine device.c test_refcount: each shader holds a reference on its device
     base = refcount(device)
