@@ -12,6 +12,7 @@ class InputDemo(D3DApp):
         self.last = None
         self.mouse = [0, 0]
         self.frames = 0
+        self.pending = None
 
     def updateScene(self, dt):
         app.gDInput.poll()
@@ -19,7 +20,7 @@ class InputDemo(D3DApp):
         self.mouse[1] += int(app.gDInput.mouseDY())
         now = (app.gDInput.keyDown(DIK_W), app.gDInput.mouseButtonDown(0), tuple(self.mouse))
         if now != self.last and self.frames >= 2:
-            print("input W=%d LMB=%d mouse=%d,%d" % (now[0], now[1], now[2][0], now[2][1]), flush=True)
+            self.pending = "input W=%d LMB=%d mouse=%d,%d" % (now[0], now[1], now[2][0], now[2][1])
         self.last = now
 
     def drawScene(self):
@@ -27,6 +28,9 @@ class InputDemo(D3DApp):
         colour = 0xFF208020 if app.gDInput.keyDown(DIK_W) else 0xFF404040
         app.gd3dDevice.Clear(0, 0, D3DCLEAR_TARGET | D3DCLEAR_ZBUFFER, colour, 1.0, 0)
         app.gd3dDevice.Present(0, 0, 0, 0)
+        if self.pending:                  # said once the frame showing it is presented
+            print(self.pending, flush=True)
+            self.pending = None
         if self.frames == 3:
             print("ready", flush=True)
 
