@@ -63,7 +63,7 @@ STRUCTS = ["D3DMATERIAL9", "D3DLIGHT9", "D3DVIEWPORT9", "RECT", "D3DRECT", "D3DX
 
 # plausible values by parameter name
 DOMAINS = {
-    "PrimitiveType": list(range(0, 8)), "Type": [0, 1, 2, 3, 4, 5, 6], "State": None,
+    "PrimitiveType": [1, 2, 3, 4, 5, 6, 4, 5, 6, 0, 7], "Type": [0, 1, 2, 3, 4, 5, 6], "State": None,
     "StreamNumber": [0, 0, 0, 1, 15, 16], "Stride": [0, 12, 16, 20, 24, 28, 32, 508, 512],
     "VertexStreamZeroStride": [12, 16, 20, 24, 28, 32, 0, 4],
     "Format": None, "IndexDataFormat": [101, 102, 0, 21], "Pool": [0, 1, 2, 3, 4],
@@ -196,7 +196,7 @@ class ArgGen:
         if name == "pData":
             return r.choice([["arr", "float32", r.choice([1, 3, 4, 16]), 1.0], ["bytes", r.choice([0, 4, 16, 64, 4096])],
                              ["st", "D3DXMATRIX", {}], ["st", "D3DXVECTOR4", {}], ["list", [["f", 1.0]] * 4]])
-        if name in ("Bytes", "Count"):
+        if name in ("Bytes", "Count") and ("Array" in kind or "Value" in kind):
             return ["i", r.choice([0, 1, 2, 3, 4, 12, 16, 64, 65, 2 ** 31])]
         if name in ("pb", "pn", "pf"):
             v = {"pb": ["b", True], "pn": ["i", 3], "pf": ["f", 0.5]}[name]
@@ -277,9 +277,20 @@ class ArgGen:
     def args_for(self, params, kind):
         out = []
         # the compilers' arguments are edge values less often, so more sources get compiled
-        p_edge = 0.05 if kind.startswith(("D3DXCompile", "D3DXCreateEffect", "D3DXAssemble")) else 0.15
+        # (and the draws, so more of them reach C)
+        p_edge = 0.05 if kind.startswith(("D3DXCompile", "D3DXCreateEffect", "D3DXAssemble")) else \
+            0.07 if kind.startswith("Draw") else 0.15
         for name in params:
             out.append(self.edge() if self.rng.random() < p_edge else self.plausible(name, kind))
+        # UP draws unbind stream 0 (as D3D9 does): rebind it to something drawable half the time
+        if kind == "SetStreamSource" and len(params) == 4 and self.rng.random() < 0.5:
+            out = [["i", 0], ["obj", "vb", self.rng.choice([0, 2])], ["i", self.rng.choice([0, 0, 20])],
+                   ["i", self.rng.choice([20, 16])]]
+        # index data of the index format's width, most of the time
+        if "pIndexData" in params and "IndexDataFormat" in params and self.rng.random() < 0.7:
+            fmt, data = out[params.index("IndexDataFormat")], out[params.index("pIndexData")]
+            if fmt[0] == "i" and fmt[1] in (101, 102) and data[0] == "arr":
+                data[1] = "uint16" if fmt[1] == 101 else "uint32"
         # an HLSL entry point and profile coherent with the source, most of the time
         if "pSrcData" in params and out[params.index("pSrcData")][0] == "hlsl":
             src = out[params.index("pSrcData")]
@@ -348,6 +359,7 @@ def make_batch(seed, n):
         w = 1.0
         if kind == "device":
             w = 6.0 if name.startswith(("Draw", "Set", "Clear")) else 2.0
+            w *= 2.0 if name == "SetStreamSource" else 1.0
         elif kind == "fn" and name.startswith("D3DX") and ("Matrix" in name or "Vec" in name or "Quaternion" in name
                                                             or "Plane" in name or "Color" in name):
             w = 0.4
@@ -359,13 +371,17 @@ def make_batch(seed, n):
     dev = {"devtype": rng.choice([1, 1, 1, 2]), "w": rng.choice([1, 2, 17, 64, 200]), "h": rng.choice([1, 3, 16, 48, 150]),
            "fmt": rng.choice([21, 22]), "depth": rng.choice([75, 80, 77, 71, 82, None]),
            "threads": rng.choice([1, 2, 0]), "flags": rng.choice([0x40, 0x20, 0x80, 0x40 | 0x4]),
-           "shaders": rng.random() < 0.5, "hal_shaders": rng.random() < 0.2}
+           "shaders": rng.random() < 0.5, "hal_shaders": rng.random() < 0.2, "fvf": rng.choice([0, 1, 1, 2])}
     calls = []
-    for _ in range(n):
+    while len(calls) < n:
         kind, name, params = rng.choices(surface, weights)[0]
         target = ["obj", kind, rng.randrange(2)] if kind != "fn" else ["fn"]
         args = gen.args_for(params, name)
         calls.append([target, name, args])
+        if name.endswith("UP") and kind == "device" and rng.random() < 0.6 and len(calls) < n:
+            # a UP draw leaves stream 0 unbound (D3D9): programs rebind it before their next draw
+            calls.append([["obj", "device", 0], "SetStreamSource",
+                          [["i", 0], ["obj", "vb", rng.choice([0, 2])], ["i", 0], ["i", rng.choice([20, 16])]]])
     return {"seed": seed, "device": dev, "calls": calls}
 
 
@@ -587,6 +603,16 @@ def _build_pool(desc):
     pool["surface"] = [dev.CreateOffscreenPlainSurface(d["w"], d["h"], L.D3DFMT_A8R8G8B8, L.D3DPOOL_SYSTEMMEM, None),
                        dev.GetBackBuffer(0, 0, 0)]
     pool["mesh"] = [L.D3DXCreateBox(dev, 1, 1, 1), L.D3DXCreateSphere(dev, 1, 6, 4)]
+    # a drawable state to start from (the batch's calls change it), so most draws get past the
+    # first checks and into C: pre-transformed or transformed vertices, stream 0 and indices bound
+    # (before the state block, which Apply restores)
+    if d.get("fvf", 1) == 1:
+        dev.SetFVF(tl)
+        dev.SetStreamSource(0, pool["vb"][0], 0, 20)
+    elif d.get("fvf") == 2:
+        dev.SetFVF(L.D3DFVF_XYZ | L.D3DFVF_DIFFUSE)
+        dev.SetStreamSource(0, pool["vb"][2], 0, 16)
+    dev.SetIndices(pool["ib"][0])
     pool["sb"] = [dev.CreateStateBlock(L.D3DSBT_ALL)]
     pool["font"] = [L.D3DXCreateFont(dev, 12, 0, 400, 1, False, 0, 0, 0, 0, "Arial")]
     pool["vs"], pool["ps"] = [], []
@@ -742,6 +768,7 @@ def child_main():
                 _adopt(r, pool)
             except D3DError as e:
                 res = "d3derror"
+                msg = str(e)[:100]
             except (TypeError, ValueError) as e:
                 res = "typeerror" if _clear_type_error(e, params) else "other"
                 msg = "%s: %s" % (type(e).__name__, e)
