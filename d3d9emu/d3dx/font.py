@@ -267,6 +267,8 @@ class ID3DXFont(Unknown):
         """Render the text's lines ahead of DrawText (D3DX fills its glyph textures)."""
         self._check_alive()
         if pString is None:
+            from .._args import c_int
+            Count = c_int(Count, "Count")         # before it is compared or formatted
             if Count == 0:
                 return lib.D3D_OK
             raise invalid_call("PreloadText of a NULL string with Count %d" % Count)

@@ -6,7 +6,7 @@ D3DError or a TypeError naming the parameter; each test failed before the fix.""
 import numpy as np
 import pytest
 
-from d3d9emu import (D3DError, D3DERR_INVALIDCALL, D3DXAssembleShader, D3DXCompileShader, D3DXCreateBuffer,
+from d3d9emu import (D3DError, D3DERR_INVALIDCALL, D3DXAssembleShader, D3DXCompileShader, D3DXCreateBuffer, D3DXCreateFont,
                      D3DXCreateEffect, D3DXCreateEffectEx, D3DXDisassembleShader, D3DXERR_INVALIDDATA, D3DXMATRIX,
                      D3DXVECTOR4, E_OUTOFMEMORY, ID3DXConstantTable)
 from d3d9emu.testing import make_device
@@ -163,3 +163,12 @@ def test_shader_text_and_buffers():
     with pytest.raises(D3DError) as e:
         D3DXCreateBuffer(2 ** 40)                   # was MemoryError
     assert e.value.hr == E_OUTOFMEMORY
+
+
+def test_font_preload_of_null_with_a_non_finite_count(dev):
+    # the long run's one finding (seed 201): an OverflowError formatting the message
+    font = D3DXCreateFont(dev, 12, 0, 400, 1, False, 0, 0, 0, 0, "Arial")
+    type_error_naming("Count", font.PreloadText, None, np.float64("inf"))
+    with pytest.raises(D3DError):
+        font.PreloadText(None, 3)
+    assert font.PreloadText(None, 0) == 0
