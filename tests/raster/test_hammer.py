@@ -18,7 +18,9 @@ def test_four_threads_hammer_one_device(multithreaded):
     assert not r["errors"], r
     assert r["bad_frames"] == 0, r
     assert r["frame_matches"], r
-    assert r["calls"] > 200, r
+    # the threads did work (how much depends on the machine's load: 31 calls in 3 s under
+    # ASan on two busy cores, thousands otherwise)
+    assert r["calls"] > 20, r
 
 
 def test_two_threads_drawing_without_multithreaded_do_not_hang():
