@@ -92,6 +92,12 @@ class _Face:
     def __init__(self, desc, bitmap=False):
         self.bitmap = bitmap or not _have_freetype()
         h = int(desc.Height)
+        # a glyph is drawn into a surface: a cell or a width beyond the largest one cannot be
+        # (FreeType refused 10**30 wrapped into the INT field with an OSError)
+        for name, v in (("Height", h), ("Width", int(desc.Width))):
+            if abs(v) > lib.D3D9EMU_MAX_TARGET_SIZE:
+                raise invalid_call("D3DXCreateFont: %s %d is beyond %d pixels (D3D9EMU_MAX_TARGET_SIZE)"
+                                   % (name, v, lib.D3D9EMU_MAX_TARGET_SIZE))
         self.bold = desc.Weight >= lib.FW_SEMIBOLD
         self.italic = bool(desc.Italic)
         self.aliased = desc.Quality == _NONANTIALIASED
@@ -497,9 +503,11 @@ def D3DXCreateFontIndirect(pDevice, pDesc):
 def D3DXCreateFont(pDevice, Height, Width, Weight, MipLevels, Italic, CharSet, OutputPrecision, Quality,
                    PitchAndFamily, pFaceName):
     """-> ID3DXFont (C: D3DXCreateFont(dev, ..., "Times New Roman", &font))."""
-    from .._args import c_int
+    from .._args import c_int, to_int32
     d = D3DXFONT_DESC()
-    d.Height, d.Width, d.Weight, d.MipLevels = (c_int(Height, "Height"), c_int(Width, "Width"),
+    # INT fields: a value beyond 32 bits is refused, not wrapped by ctypes into a random size
+    d.Height, d.Width, d.Weight, d.MipLevels = (to_int32(c_int(Height, "Height"), "Height"),
+                                                to_int32(c_int(Width, "Width"), "Width"),
                                                 c_int(Weight, "Weight"), c_int(MipLevels, "MipLevels"))
     d.Italic = int(bool(c_int(Italic, "Italic")))
     d.CharSet, d.OutputPrecision = c_int(CharSet, "CharSet"), c_int(OutputPrecision, "OutputPrecision")

@@ -172,3 +172,14 @@ def test_font_preload_of_null_with_a_non_finite_count(dev):
     with pytest.raises(D3DError):
         font.PreloadText(None, 3)
     assert font.PreloadText(None, 0) == 0
+
+
+def test_font_of_an_enormous_height(dev):
+    # seed 205: a Height of 10**30 wrapped into the INT field, and FreeType raised OSError
+    for h in (10 ** 30, 2 ** 31):
+        with pytest.raises(D3DError) as e:
+            D3DXCreateFont(dev, h, 1, 64, 2, -1, 1, 3, 0, 0, "Arial")
+        assert e.value.hr == D3DERR_INVALIDCALL
+    with pytest.raises(D3DError, match="Height"):
+        D3DXCreateFont(dev, -100000, 0, 400, 1, False, 0, 0, 0, 0, "Arial")
+    assert D3DXCreateFont(dev, 24, 0, 400, 1, False, 0, 0, 0, 0, "Arial").GetDesc().Height == 24
