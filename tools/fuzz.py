@@ -13,9 +13,8 @@ values, so that the calls reach past the first check. Shader bytecode (random pr
 d3d9emu.shader.generate, bit-flipped and truncated), assembler text and HLSL source (the
 samples' effects, mutated) go through CreateVertexShader / CreatePixelShader /
 D3DXAssembleShader / D3DXDisassembleShader / D3DXCompileShader / D3DXCreateEffect[Ex], and
-draws run with the shaders bound (on the REF device, and on the HAL in a fifth of the batches,
-which refuses them until its VM is integrated). Each pool holds two of the samples' effects, a
-constant table and an effect pool; the ID3DXEffect and ID3DXConstantTable methods are called
+draws run with the shaders bound (on the REF device, and on the HAL through its C shader VM).
+Each pool holds two of the samples' effects, a constant table and an effect pool; the ID3DXEffect and ID3DXConstantTable methods are called
 with their handles (parameters, members, elements, annotations, techniques, passes, functions,
 constants - some of the other effect's), their names, values of every shape, Begin/BeginPass/
 EndPass/End in any order. --stats FILE writes the results of every method and function.
@@ -371,7 +370,7 @@ def make_batch(seed, n):
     dev = {"devtype": rng.choice([1, 1, 1, 2]), "w": rng.choice([1, 2, 17, 64, 200]), "h": rng.choice([1, 3, 16, 48, 150]),
            "fmt": rng.choice([21, 22]), "depth": rng.choice([75, 80, 77, 71, 82, None]),
            "threads": rng.choice([1, 2, 0]), "flags": rng.choice([0x40, 0x20, 0x80, 0x40 | 0x4]),
-           "shaders": rng.random() < 0.5, "hal_shaders": rng.random() < 0.2, "fvf": rng.choice([0, 1, 1, 2])}
+           "shaders": rng.random() < 0.5, "hal_shaders": rng.random() < 0.6, "fvf": rng.choice([0, 1, 1, 2])}
     calls = []
     while len(calls) < n:
         kind, name, params = rng.choices(surface, weights)[0]
@@ -625,7 +624,7 @@ def _build_pool(desc):
     pool["buffer"] = [L.D3DXCreateBuffer(64)]
     _effect_pool(dev, pool, desc["seed"])
     if d.get("shaders") and (d["devtype"] == L.D3DDEVTYPE_REF or d.get("hal_shaders")):
-        # draws with shaders bound (the C device runs them once its VM is integrated)
+        # draws with shaders bound (the HAL runs them through its C shader VM)
         if pool["vs"]:
             dev.SetVertexShader(pool["vs"][0])
         if pool["ps"]:
