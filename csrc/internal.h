@@ -181,6 +181,10 @@ struct ps_block {
     int32_t x[16], y[16];
     uint32_t zq[16];
     float zf[16];
+    /* the triangle adding fragments (struct tri seq) and the box of the fragments earlier
+     * primitives left waiting (x0 > x1: none), which alone can share a pixel with its own */
+    uint64_t seq;
+    int32_t x0, y0, x1, y1;
 };
 
 struct raster;
@@ -271,6 +275,7 @@ struct tri {
     float dadx[MAXV];
     float flat[MAXV];            /* provoking-vertex varyings for D3DSHADE_FLAT */
     float face;                  /* vFace: +1 clockwise on screen, -1 counter-clockwise */
+    uint64_t seq;                /* this thread's count of set-up triangles (pixel_shader.c) */
 };
 
 
@@ -290,6 +295,7 @@ struct raster {
      * on the context's first shader draw) and the pixel shader's block being gathered */
     float *vsregs, *psregs;
     struct ps_block blk;
+    uint64_t tri_seq;             /* triangles set up (struct tri seq) */
 };
 
 /* Bind a thread's raster state to a draw, as part tid of nthreads (the rows all its own when

@@ -32,6 +32,8 @@ static inline void block_clear(struct ps_block *b)
 {
     b->n = 0;
     memset(b->y, 0xff, sizeof(b->y));      /* -1: no pixel */
+    b->x0 = b->y0 = 1;
+    b->x1 = b->y1 = 0;
 }
 
 /* A thread binds to a draw: the prologue's values into its register files. */
@@ -71,6 +73,16 @@ void shader_flush(struct raster *r)
     const float *c[4];
     for (int j = 0; j < 4; j++) c[j] = L->color[j] >= 0 ? regs + (size_t)L->color[j] * LANES : zero;
     const float *oz = L->depth >= 0 ? regs + (size_t)L->depth * LANES : NULL;
+    /* without blending, every lane's new pixel at once (a loop that vectorises); the kept
+     * channels (COLORWRITEENABLE) come from the target as each lane is written */
+    const int blend = fs->blend;
+    const uint32_t keep = fs->keep_mask;
+    uint32_t packed[LANES];
+    if (!blend)
+        for (int l = 0; l < LANES; l++) {
+            const float px[4] = {c[0][l], c[1][l], c[2][l], c[3][l]};
+            packed[l] = output_pixel(fs, 0, px, 0);
+        }
     for (int l = 0; l < n; l++) {
         if ((killed >> l) & 1) continue;        /* texkill: nothing written, depth neither (R24) */
         const int x = b->x[l], y = b->y[l];
@@ -101,10 +113,29 @@ void shader_flush(struct raster *r)
             else ((float *)drow)[x] = zf;
         }
         uint32_t *cp = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch) + x;
-        *cp = output_pixel(fs, fs->blend, px, *cp);
+        if (blend) *cp = output_pixel(fs, 1, px, *cp);
+        else if (keep) *cp = packed[l] | (*cp & keep);
+        else *cp = packed[l];                   /* no read: every channel written */
     }
     block_clear(b);
 }
+
+/* ok[i] = compare(func, a[i], b[i]) for i < n, the function chosen once (each loop vectorises). */
+#define DEPTH_PASS(name, T)                                                                 \
+    static void name(int func, const T *a, const T *b, int n, uint8_t *ok)                  \
+    {                                                                                       \
+        switch (func) {                                                                     \
+        case D3DCMP_LESS: for (int i = 0; i < n; i++) ok[i] = a[i] < b[i]; break;           \
+        case D3DCMP_LESSEQUAL: for (int i = 0; i < n; i++) ok[i] = a[i] <= b[i]; break;     \
+        case D3DCMP_GREATER: for (int i = 0; i < n; i++) ok[i] = a[i] > b[i]; break;        \
+        case D3DCMP_GREATEREQUAL: for (int i = 0; i < n; i++) ok[i] = a[i] >= b[i]; break;  \
+        case D3DCMP_EQUAL: for (int i = 0; i < n; i++) ok[i] = a[i] == b[i]; break;         \
+        case D3DCMP_NOTEQUAL: for (int i = 0; i < n; i++) ok[i] = a[i] != b[i]; break;      \
+        default: for (int i = 0; i < n; i++) ok[i] = (uint8_t)compare(func, 0, 0); break;   \
+        }                                                                                   \
+    }
+DEPTH_PASS(depth_pass, uint32_t)
+DEPTH_PASS(depth_pass_f, float)
 
 /* Whether a fragment waiting in the block lies on row y between xl and xr. */
 static inline int waiting(const struct ps_block *b, int y, int xl, int xr)
@@ -147,7 +178,21 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
     const double scale = fs->zscale;
     float *regs = r->psregs;
     struct row row;
-    if (b->n && waiting(b, y, xl, xr)) shader_flush(r);
+    if (t->seq != b->seq) {
+        /* a new triangle: the box of what earlier primitives left in the block */
+        b->seq = t->seq;
+        b->x0 = b->y0 = INT32_MAX;
+        b->x1 = b->y1 = INT32_MIN;
+        for (int l = 0; l < b->n; l++) {
+            b->x0 = b->x[l] < b->x0 ? b->x[l] : b->x0;
+            b->x1 = b->x[l] > b->x1 ? b->x[l] : b->x1;
+            b->y0 = b->y[l] < b->y0 ? b->y[l] : b->y0;
+            b->y1 = b->y[l] > b->y1 ? b->y[l] : b->y1;
+        }
+    }
+    /* a triangle covers a pixel once: only earlier primitives' fragments can be on this span */
+    if (b->n && y >= b->y0 && y <= b->y1 && xr >= b->x0 && xl <= b->x1 && waiting(b, y, xl, xr))
+        shader_flush(r);
     row_setup(t, xl, d->nv, &row);
     r->stats.generic_spans++;
     r->stats.fragments += (uint64_t)(xr - xl + 1);
@@ -159,29 +204,27 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
         uint8_t idx[BATCH];
         int m = 0;
         if (early) {
+            uint8_t ok[BATCH];
             if (dclass == DEPTH_32F) {
                 const float *dp = (const float *)drow + xc;
-                for (int i = 0; i < n; i++) {
-                    zf[i] = (float)sat_d(row.zrow + row.dzdx * (double)(off + i));
-                    idx[m] = (uint8_t)i;
-                    m += compare_f(zfunc, zf[i], dp[i]);
-                }
+                for (int i = 0; i < n; i++) zf[i] = (float)sat_d(row.zrow + row.dzdx * (double)(off + i));
+                depth_pass_f(zfunc, zf, dp, n, ok);
             } else {
+                uint32_t stored[BATCH];
                 for (int i = 0; i < n; i++) zq[i] = depth_at(&row, off + i, scale);
                 if (dclass == DEPTH_16) {
                     const uint16_t *dp = (const uint16_t *)drow + xc;
-                    for (int i = 0; i < n; i++) {
-                        idx[m] = (uint8_t)i;
-                        m += compare(zfunc, zq[i], dp[i]);
-                    }
+                    for (int i = 0; i < n; i++) stored[i] = dp[i];
                 } else {
                     const uint32_t *dp = (const uint32_t *)drow + xc;
                     const int shift = dclass == DEPTH_24 ? 8 : 0;
-                    for (int i = 0; i < n; i++) {
-                        idx[m] = (uint8_t)i;
-                        m += compare(zfunc, zq[i], dp[i] >> shift);
-                    }
+                    for (int i = 0; i < n; i++) stored[i] = dp[i] >> shift;
                 }
+                depth_pass(zfunc, zq, stored, n, ok);
+            }
+            for (int i = 0; i < n; i++) {
+                idx[m] = (uint8_t)i;
+                m += ok[i];
             }
         } else {
             /* no depth test, or after the shader on oDepth (shader_flush) */
@@ -192,50 +235,64 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
             }
             m = n;
         }
+        if (!m) continue;
+        /* the inputs of the whole batch, one array each (loops the compiler vectorises; the
+         * span code's arithmetic, so a varying comes out as the fixed-function spans give it) */
+        float fi[BATCH], w[BATCH], in[ARRAY_LEN(L->pin)][BATCH];
+        for (int i = 0; i < n; i++) fi[i] = (float)(off + i);
+        if (persp)
+            for (int i = 0; i < n; i++) w[i] = 1.0f / (row.iw + row.diw * fi[i]);
+        const uint32_t npin = L->npin;          /* at most ARRAY_LEN(L->pin): check_shaders */
+        for (uint32_t q = 0; q < npin; q++) {
+            const struct d3d9emu_psrc *pin = &L->pin[q];
+            float *o = in[q];
+            switch (pin->kind) {
+            case D3D9EMU_PIN_VARYING: {
+                const int j = pin->index;
+                const float v = row.v[j], dv = row.dv[j];
+                if ((flat >> j) & 1) {
+                    for (int i = 0; i < n; i++) o[i] = t->flat[j];
+                } else if (persp) {
+                    for (int i = 0; i < n; i++) o[i] = (v + dv * fi[i]) * w[i];
+                } else {
+                    for (int i = 0; i < n; i++) o[i] = madd(dv, fi[i], v);
+                }
+                if (pin->sat)
+                    for (int i = 0; i < n; i++) o[i] = sat(o[i]);
+                for (int i = 0; i < n; i++) o[i] = flush_denormal(o[i]);
+                break;
+            }
+            case D3D9EMU_PIN_POS_X:
+                for (int i = 0; i < n; i++) o[i] = (float)(xc + i);
+                break;
+            case D3D9EMU_PIN_POS_Y:
+                for (int i = 0; i < n; i++) o[i] = (float)y;
+                break;
+            case D3D9EMU_PIN_FACE:
+                for (int i = 0; i < n; i++) o[i] = t->face;
+                break;
+            default: {
+                const float v = flush_denormal(pin->value);
+                for (int i = 0; i < n; i++) o[i] = v;
+                break;
+            }
+            }
+        }
         /* the fragments that passed, into the block's lanes */
         for (int p0 = 0; p0 < m;) {
             const int base = b->n, k = m - p0 < LANES - base ? m - p0 : LANES - base;
-            float w[LANES], fi[LANES];
+            const uint8_t *sel = idx + p0;
             for (int p = 0; p < k; p++) {
-                const int i = idx[p0 + p];
-                fi[p] = (float)(off + i);
-                w[p] = persp ? 1.0f / (row.iw + row.diw * fi[p]) : 1.0f;
+                const int i = sel[p];
                 b->x[base + p] = xc + i;
                 b->y[base + p] = y;
                 b->zq[base + p] = zq[i];
                 b->zf[base + p] = zf[i];
             }
-            for (uint32_t q = 0; q < L->npin; q++) {
-                const struct d3d9emu_psrc *pin = &L->pin[q];
-                float *dst = regs + (size_t)pin->reg * LANES + base;
-                switch (pin->kind) {
-                case D3D9EMU_PIN_VARYING: {
-                    const int j = pin->index;
-                    if ((flat >> j) & 1) {
-                        for (int p = 0; p < k; p++) dst[p] = t->flat[j];
-                    } else if (persp) {
-                        for (int p = 0; p < k; p++) dst[p] = (row.v[j] + row.dv[j] * fi[p]) * w[p];
-                    } else {
-                        for (int p = 0; p < k; p++) dst[p] = madd(row.dv[j], fi[p], row.v[j]);
-                    }
-                    if (pin->sat)
-                        for (int p = 0; p < k; p++) dst[p] = sat(dst[p]);
-                    for (int p = 0; p < k; p++) dst[p] = flush_denormal(dst[p]);
-                    break;
-                }
-                case D3D9EMU_PIN_POS_X:
-                    for (int p = 0; p < k; p++) dst[p] = (float)b->x[base + p];
-                    break;
-                case D3D9EMU_PIN_POS_Y:
-                    for (int p = 0; p < k; p++) dst[p] = (float)y;
-                    break;
-                case D3D9EMU_PIN_FACE:
-                    for (int p = 0; p < k; p++) dst[p] = t->face;
-                    break;
-                default:
-                    for (int p = 0; p < k; p++) dst[p] = flush_denormal(pin->value);
-                    break;
-                }
+            for (uint32_t q = 0; q < npin; q++) {
+                float *dst = regs + (size_t)L->pin[q].reg * LANES + base;
+                const float *o = in[q];
+                for (int p = 0; p < k; p++) dst[p] = o[sel[p]];
             }
             b->n = base + k;
             p0 += k;
@@ -253,6 +310,7 @@ void shader_fragment(struct raster *r, int x, int y, double z, const float *var)
     const struct d3d9emu_target *tg = &d->target;
     struct ps_block *b = &r->blk;
     if (b->n && waiting(b, y, x, x)) shader_flush(r);
+    b->seq = 0;                 /* not a triangle's: the next triangle computes its box anew */
     uint32_t zq = 0;
     float zf = 0.0f;
     if (fs->ztest && d->link.depth < 0) {

@@ -105,6 +105,7 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
 
     struct tri t;
     t.face = face;
+    t.seq = ++r->tri_seq;
 
     /* Plane equations for depth, 1/w and the varyings, from the snapped positions, evaluated
      * at the anchor (col0, row0). */
