@@ -211,7 +211,18 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 depth_pass_f(zfunc, zf, dp, n, ok);
             } else {
                 uint32_t stored[BATCH];
-                for (int i = 0; i < n; i++) zq[i] = depth_at(&row, off + i, scale);
+                if (row.zint) {          /* the exact fixed-point walk (depth_at), groups of 8 */
+                    const int nn = (n + 7) & ~7;
+                    for (int i0 = 0; i0 < nn; i0 += 8)
+                        for (int i = i0; i < i0 + 8; i++) {
+                            /* unsigned: lanes past n may leave the range the walk is exact in */
+                            int64_t z = (int64_t)((uint64_t)row.Zr + (uint64_t)row.dZ * (uint64_t)(int64_t)(off + i)) >> Z_FRAC;
+                            z = z > 0 ? z : 0;
+                            zq[i] = (uint32_t)(z < row.zmax ? z : row.zmax);
+                        }
+                } else {
+                    for (int i = 0; i < n; i++) zq[i] = depth_at(&row, off + i, scale);
+                }
                 if (dclass == DEPTH_16) {
                     const uint16_t *dp = (const uint16_t *)drow + xc;
                     for (int i = 0; i < n; i++) stored[i] = dp[i];
@@ -239,9 +250,12 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
         /* the inputs of the whole batch, one array each (loops the compiler vectorises; the
          * span code's arithmetic, so a varying comes out as the fixed-function spans give it) */
         float fi[BATCH], w[BATCH], in[ARRAY_LEN(L->pin)][BATCH];
-        for (int i = 0; i < n; i++) fi[i] = (float)(off + i);
-        if (persp)
-            for (int i = 0; i < n; i++) w[i] = 1.0f / (row.iw + row.diw * fi[i]);
+        /* whole groups of 8 (the arrays hold BATCH; values past n are computed and unused), so
+         * every loop is straight vector code for the short spans of small triangles */
+        const int nn = (n + 7) & ~7;
+#define EACH8(body) for (int i0 = 0; i0 < nn; i0 += 8) for (int i = i0; i < i0 + 8; i++) { body; }
+        EACH8(fi[i] = (float)(off + i))
+        if (persp) EACH8(w[i] = 1.0f / (row.iw + row.diw * fi[i]))
         const uint32_t npin = L->npin;          /* at most ARRAY_LEN(L->pin): check_shaders */
         for (uint32_t q = 0; q < npin; q++) {
             const struct d3d9emu_psrc *pin = &L->pin[q];
@@ -251,33 +265,34 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 const int j = pin->index;
                 const float v = row.v[j], dv = row.dv[j];
                 if ((flat >> j) & 1) {
-                    for (int i = 0; i < n; i++) o[i] = t->flat[j];
+                    const float f = t->flat[j];
+                    EACH8(o[i] = f)
                 } else if (persp) {
-                    for (int i = 0; i < n; i++) o[i] = (v + dv * fi[i]) * w[i];
+                    EACH8(o[i] = (v + dv * fi[i]) * w[i])
                 } else {
-                    for (int i = 0; i < n; i++) o[i] = madd(dv, fi[i], v);
+                    EACH8(o[i] = madd(dv, fi[i], v))
                 }
-                if (pin->sat)
-                    for (int i = 0; i < n; i++) o[i] = sat(o[i]);
-                for (int i = 0; i < n; i++) o[i] = flush_denormal(o[i]);
+                if (pin->sat) EACH8(o[i] = sat(o[i]))
+                EACH8(o[i] = flush_denormal(o[i]))
                 break;
             }
             case D3D9EMU_PIN_POS_X:
-                for (int i = 0; i < n; i++) o[i] = (float)(xc + i);
+                EACH8(o[i] = (float)(xc + i))
                 break;
             case D3D9EMU_PIN_POS_Y:
-                for (int i = 0; i < n; i++) o[i] = (float)y;
+                EACH8(o[i] = (float)y)
                 break;
             case D3D9EMU_PIN_FACE:
-                for (int i = 0; i < n; i++) o[i] = t->face;
+                EACH8(o[i] = t->face)
                 break;
             default: {
                 const float v = flush_denormal(pin->value);
-                for (int i = 0; i < n; i++) o[i] = v;
+                EACH8(o[i] = v)
                 break;
             }
             }
         }
+#undef EACH8
         /* the fragments that passed, into the block's lanes */
         for (int p0 = 0; p0 < m;) {
             const int base = b->n, k = m - p0 < LANES - base ? m - p0 : LANES - base;
