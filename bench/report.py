@@ -79,7 +79,9 @@ def shader_markdown(ratios, speedups, errors):
         out.append("| %s | %s | %s | %.2fx | %.2f-%.2f | ≤ %.1fx |" % (
             r["scene"], r["gouraud_ms"], r["frame_ms"], r["ratio"], r["ratio_quartiles"][0],
             r["ratio_quartiles"][1], r["target"]))
-    out += ["", "Two threads against one (interleaved as above; target ≥ 1.7x):", "",
+    out += ["", "Two threads against one (interleaved as above; target ≥ 1.7x; `point_light`, fixed "
+            "function, for what the machine's second core gave; load average %.1f on %d cores at the end):"
+            % (os.getloadavg()[0], os.cpu_count() or 1), "",
             "| scene | 1 thread ms | 2 threads ms | 2 vs 1 | quartiles |", "|---|---:|---:|---:|---|"]
     for sp in speedups:
         out.append("| %s | %s | %s | %.2fx | %.2f-%.2f |" % (sp["scene"], sp["frame_ms_1"], sp["frame_ms_2"],

@@ -82,7 +82,8 @@ def shader_error(name):
 def shader_report():
     """Measure the shader section of bench/REPORT.md; returns (lines, markdown)."""
     ratios = [shader_ratio(name, target) for name, target in SHADER_TARGETS]
-    speedups = [interleaved_speedup(name) for name, _ in SHADER_TARGETS]
+    # point_light's own speed-up, measured alike, says what the machine's second core gave
+    speedups = [interleaved_speedup(name) for name in ["point_light"] + [n for n, _ in SHADER_TARGETS]]
     errors = [shader_error(name) for name, _ in SHADER_TARGETS]
     return ratios + speedups + errors, shader_markdown(ratios, speedups, errors)
 

@@ -270,7 +270,9 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 } else if (persp) {
                     EACH8(o[i] = (v + dv * fi[i]) * w[i])
                 } else {
-                    EACH8(o[i] = madd(dv, fi[i], v))
+                    /* the product exact in double, one rounding to float but for a rare tie:
+                     * what the span code's fused madd gives, on every build (FMA or not) */
+                    EACH8(o[i] = (float)((double)dv * (double)fi[i] + (double)v))
                 }
                 if (pin->sat) EACH8(o[i] = sat(o[i]))
                 EACH8(o[i] = flush_denormal(o[i]))

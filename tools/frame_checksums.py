@@ -169,6 +169,10 @@ def compare_scenes():
         raise SystemExit("no hard-case scenes found (d3d9emu.compare.hard_cases or d3d9emu.ref.scenes)")
     out = [("hard/" + name, lambda fn=fn: fn()) for name, (fn, _doc) in sorted(scenes.HARD_CASES.items())]
     out += [("random/%d" % seed, lambda seed=seed: scenes.random_scene(seed)) for seed in RANDOM_SEEDS]
+    # the shader scenes, in trees whose C device runs shaders
+    out += [("shader/" + name, lambda fn=fn: fn()) for name, (fn, _doc) in sorted(getattr(scenes, "SHADER_CASES", {}).items())]
+    if hasattr(scenes, "random_shader_scene"):
+        out += [("random_ps/%d" % seed, lambda seed=seed: scenes.random_shader_scene(seed)) for seed in range(12)]
     return out
 
 

@@ -4,6 +4,7 @@
     python -m d3d9emu.compare fan_1000 slivers    # some of them
     python -m d3d9emu.compare --random 20 --seed 1 --out /tmp/cmp   # random scenes, with images
     python -m d3d9emu.compare --samples           # the programs in samples/, captured
+    python -m d3d9emu.compare --shaders --random-shaders 30   # shader cases, random pixel shaders
     python -m d3d9emu.compare --list
 
 A **scene** (``Scene``) is data: a frame size and formats, a clear, and a list of ``Draw``

@@ -37,6 +37,8 @@ def _scene(spec):
         return hard_cases.shader_case(name)
     if kind == "random":
         return hard_cases.random_scene(name)
+    if kind == "random_ps":
+        return hard_cases.random_shader_scene(name)
     return hard_cases.hard_case(name)
 
 
@@ -59,6 +61,8 @@ def main(argv=None, prog="python -m d3d9emu.compare"):
     p.add_argument("--random", type=int, default=0, metavar="N", help="also N random scenes")
     p.add_argument("--samples", action="store_true", help="also the textbook samples (captured)")
     p.add_argument("--shaders", action="store_true", help="also the shader scenes (hard_cases.SHADER_CASES)")
+    p.add_argument("--random-shaders", type=int, default=0, metavar="N",
+                   help="also N random pixel shader scenes (the bytecode generator's programs)")
     p.add_argument("--seed", type=int, default=0, help="first seed of the random scenes")
     p.add_argument("--generic", action="store_true", help="force the HAL's generic span functions")
     p.add_argument("--out", metavar="DIR", help="write HAL | REF | diff | coverage images here")
@@ -70,7 +74,8 @@ def main(argv=None, prog="python -m d3d9emu.compare"):
         for name, (fn, doc) in list(hard_cases.HARD_CASES.items()) + list(hard_cases.SHADER_CASES.items()):
             print("%-28s %s" % (name, doc))
         return 0
-    names = a.names or (list(hard_cases.HARD_CASES) if not (a.random or a.samples or a.shaders) else [])
+    names = a.names or (list(hard_cases.HARD_CASES) if not (a.random or a.samples or a.shaders or a.random_shaders)
+                        else [])
     if a.shaders:
         names += [n for n in hard_cases.SHADER_CASES if n not in names]
     for n in names:
@@ -79,6 +84,7 @@ def main(argv=None, prog="python -m d3d9emu.compare"):
     specs = [("sample", n[7:]) if n.startswith("sample_") else ("shader", n) if n in hard_cases.SHADER_CASES
              else ("hard", n) for n in names]
     specs += [("random", s) for s in range(a.seed, a.seed + a.random)]
+    specs += [("random_ps", s) for s in range(a.seed, a.seed + a.random_shaders)]
     if a.samples:
         specs += [("sample", n) for n in sample_names()]
     tasks = [(spec, a.generic, bool(a.out)) for spec in specs]

@@ -1060,6 +1060,39 @@ def random_scene(seed):
                  tolerance=tol, note=note)
 
 
+RANDOM_PS_VERSIONS = ("ps_2_0", "ps_3_0", "ps_2_x")
+_RANDOM_PS_VERTEX = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rhw", "<f4"), ("c0", "<u4"),
+                              ("c1", "<u4"), ("t0", "<f4", 4), ("t1", "<f4", 4)])
+_RANDOM_PS_FVF = (lib.D3DFVF_XYZRHW | lib.D3DFVF_DIFFUSE | lib.D3DFVF_SPECULAR | lib.D3DFVF_TEX2
+                  | (2 << 16) | (2 << 18))       # D3DFVF_TEXCOORDSIZE4(0) | D3DFVF_TEXCOORDSIZE4(1)
+
+
+def random_shader_scene(seed):
+    """A random pixel shader scene (reproducible from the seed): a program of the bytecode
+    generator (d3d9emu.shader.generate: every arithmetic and flow-control instruction of the
+    version, predication, relative addressing, texkill) on four random pre-transformed
+    triangles with two colours and two float4 texture coordinates, random constants; the
+    version cycles through RANDOM_PS_VERSIONS. Many programs discard every pixel (texkill of
+    random values) or saturate to one colour; some vary across the triangles. (Random vertex
+    shaders are left out: their positions would be random too.)"""
+    from ..shader.generate import random_tokens
+    from .scene import ShaderCode
+    version = RANDOM_PS_VERSIONS[seed % len(RANDOM_PS_VERSIONS)]
+    rng = np.random.default_rng(5000 + seed)
+    n = 4
+    v = np.zeros(3 * n, _RANDOM_PS_VERTEX)
+    v["x"], v["y"] = rng.uniform(-8, 40, 3 * n), rng.uniform(-8, 40, 3 * n)
+    v["z"], v["rhw"] = rng.uniform(0, 1, 3 * n), rng.uniform(0.2, 2, 3 * n)
+    v["c0"] = rng.integers(0, 2 ** 32, 3 * n, dtype=np.uint64).astype(np.uint32)
+    v["c1"] = rng.integers(0, 2 ** 32, 3 * n, dtype=np.uint64).astype(np.uint32)
+    v["t0"], v["t1"] = rng.uniform(-2, 2, (3 * n, 4)), rng.uniform(-2, 2, (3 * n, 4))
+    consts = rng.uniform(-2, 2, (32, 4)).astype(np.float32)
+    calls = [NO_CULL, ("SetPixelShader", ShaderCode("ps", random_tokens(seed, version))),
+             ("SetPixelShaderConstantF", 0, consts.ravel(), 32)]
+    return Scene("random_ps_%d_%s" % (seed, version), [Draw(lib.D3DPT_TRIANGLELIST, n, v, _RANDOM_PS_FVF,
+                                                            calls=calls)], 32, 32)
+
+
 def _random_states(rng, kind):
     calls = [rs(lib.D3DRS_CULLMODE, int(rng.choice([1, 2, 3]))),
              rs(lib.D3DRS_FILLMODE, int(rng.choice([3, 3, 3, 2, 1]))),

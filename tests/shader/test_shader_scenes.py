@@ -34,6 +34,27 @@ def test_shader_scene_same_bits_in_every_hal_configuration(name):
     assert frames[0].stats["shaded_vertices"] + frames[0].stats["shaded_fragments"] > 0
 
 
+@pytest.mark.parametrize("seed", range(9))
+def test_random_pixel_shader_scene_hal_against_ref(seed):
+    # the generator's programs (ps_2_0, ps_3_0, ps_2_x in turn) on random triangles: the C
+    # device's VM and the reference device agree pixel for pixel within the tolerance
+    from d3d9emu.compare import compare_scene
+    from d3d9emu.compare.hard_cases import random_shader_scene
+    scene = random_shader_scene(seed)
+    c = compare_scene(scene)
+    assert c.covered_pixels > 0 and c.ok, c.as_dict()
+    assert render(scene, lib.D3DDEVTYPE_HAL).stats["shaded_fragments"] > 0
+
+
+def test_random_pixel_shader_scenes_draw_varied_colours():
+    # many generated programs discard every pixel (texkill of random values) or saturate to
+    # one colour; the seeds above include programs whose colours vary across the triangles
+    from d3d9emu.compare.hard_cases import random_shader_scene
+    counts = [len(np.unique(render(random_shader_scene(s), lib.D3DDEVTYPE_HAL).rgba.reshape(-1, 4), axis=0))
+              for s in range(9)]
+    assert sum(c >= 50 for c in counts) >= 2, counts
+
+
 def test_compare_cli_reports_shader_scenes(capsys):
     assert cli.main(["--shaders", "docs_fill_rule"]) == 0
     out = capsys.readouterr().out
