@@ -207,13 +207,27 @@ def _dispatch_messages(proc):
     return None
 
 
+# The image files a frame is saved as, by extension (Pillow writes them)
+FRAME_FORMATS = {".png": "PNG", ".bmp": "BMP", ".jpg": "JPEG", ".jpeg": "JPEG", ".tga": "TGA", ".ppm": "PPM"}
+
+
+def frame_format(path):
+    """The Pillow format of an image path by its extension; ValueError for another extension."""
+    ext = os.path.splitext(str(path))[1].lower()
+    if ext not in FRAME_FORMATS:
+        raise ValueError("%s: the image file must end in %s" % (path, ", ".join(sorted(FRAME_FORMATS))))
+    return FRAME_FORMATS[ext]
+
+
 def SaveFrame(device, path):
-    """Write the device's back buffer to a PNG or BMP file (by the file's extension) as the
-    window would have shown it: opaque RGB. (D3DXSaveSurfaceToFile of an A8R8G8B8 surface keeps
-    the alpha channel, as D3DX does - a frame cleared to 0x00000000 would look transparent.)"""
+    """Write the device's back buffer to an image file (PNG, BMP, JPEG, TGA or PPM, by the
+    file's extension) as the window would have shown it: opaque RGB. (D3DXSaveSurfaceToFile of
+    an A8R8G8B8 surface keeps the alpha channel, as D3DX does - a frame cleared to 0x00000000
+    would look transparent.)"""
     from PIL import Image
+    fmt = frame_format(path)
     rgb = Frame(device)[:, :, :3]
-    Image.fromarray(rgb.copy(), "RGB").save(str(path), "BMP" if str(path).lower().endswith(".bmp") else "PNG")
+    Image.fromarray(rgb.copy(), "RGB").save(str(path), fmt)
 
 
 def Frame(device):
@@ -340,7 +354,8 @@ def sample_arguments(argv, name, frames=1, dt=0.0, options=(), shaders=False, bo
                        "handling: onLostDevice, Reset, onResetDevice); the book's window is 800x600")
         p.add_argument("--orbit", type=float, default=0.0, help="mouse x motion each frame (DirectInput, "
                        "scripted): the book's camera turns DX/100 radians a frame")
-    p.add_argument("--out", default=name + ".png", help="image file for the last frame (.png or .bmp)")
+    p.add_argument("--out", default=name + ".png",
+                   help="image file for the last frame (.png, .bmp, .jpg, .tga or .ppm)")
     p.add_argument("--frames", type=int, default=None,
                    help="frames to run (default %d; with --window: until the window is closed)" % frames)
     p.add_argument("--dt", type=float, default=None,
@@ -367,6 +382,10 @@ def sample_arguments(argv, name, frames=1, dt=0.0, options=(), shaders=False, bo
         args.dt = dt if args.dt is None else args.dt
     args.device_type = lib.D3DDEVTYPE_REF if args.ref or not hal else lib.D3DDEVTYPE_HAL
     if args.out:
+        try:
+            frame_format(args.out)
+        except ValueError as e:
+            p.error(str(e))
         folder = os.path.dirname(os.path.abspath(args.out))
         os.makedirs(folder, exist_ok=True)
     return args
@@ -791,7 +810,7 @@ class D3DApp:
         elif msg == lib.WM_DESTROY:
             PostQuitMessage(0)
         elif msg == lib.WM_KEYDOWN:
-            if wParam == VK_ESCAPE:
+            if wParam == lib.VK_ESCAPE:
                 self.enableFullScreenMode(False)
             elif wParam == ord("F"):
                 self.enableFullScreenMode(True)

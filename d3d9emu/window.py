@@ -37,7 +37,7 @@ def get_window(hwnd):
         return None
     try:
         return _windows.get(int(hwnd))
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return None
 
 
