@@ -2755,8 +2755,11 @@ class IDirect3DDevice9:
         
         Clear the render target, depth and stencil within the viewport."""
         ...
-    def CreateCubeTexture(self, EdgeLength: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any, pSharedHandle: Any = ...) -> Any:
-        """-> IDirect3DCubeTexture9 of six EdgeLength x EdgeLength faces."""
+    def CreateCubeTexture(self, EdgeLength: int, Levels: int, Usage: int, Format: int, Pool: int, pSharedHandle: Any = ...) -> IDirect3DCubeTexture9:
+        """D3D9: HRESULT CreateCubeTexture(UINT EdgeLength, UINT Levels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] IDirect3DCubeTexture9** ppCubeTexture, HANDLE* pSharedHandle)
+        Python: CreateCubeTexture(EdgeLength, Levels, Usage, Format, Pool, pSharedHandle) -> IDirect3DCubeTexture9
+        
+        -> IDirect3DCubeTexture9 of six EdgeLength x EdgeLength faces."""
         ...
     def CreateDepthStencilSurface(self, Width: int, Height: int, Format: int, MultiSample: int = ..., MultisampleQuality: int = ..., Discard: int = ..., pSharedHandle: Any = ...) -> IDirect3DSurface9:
         """D3D9: HRESULT CreateDepthStencilSurface(UINT Width, UINT Height, D3DFORMAT Format, D3DMULTISAMPLE_TYPE MultiSample, DWORD MultisampleQuality, BOOL Discard, [out] IDirect3DSurface9** ppSurface, HANDLE* pSharedHandle)
@@ -2787,8 +2790,11 @@ class IDirect3DDevice9:
         -> IDirect3DStateBlock9 holding the D3DSBT_ALL, PIXELSTATE or VERTEXSTATE states,
         captured now."""
         ...
-    def CreateTexture(self, Width: Any, Height: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any, pSharedHandle: Any = ...) -> Any:
-        """-> IDirect3DTexture9 (Levels 0: the whole chain down to 1x1)."""
+    def CreateTexture(self, Width: int, Height: int, Levels: int, Usage: int, Format: int, Pool: int, pSharedHandle: Any = ...) -> IDirect3DTexture9:
+        """D3D9: HRESULT CreateTexture(UINT Width, UINT Height, UINT Levels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] IDirect3DTexture9** ppTexture, HANDLE* pSharedHandle)
+        Python: CreateTexture(Width, Height, Levels, Usage, Format, Pool, pSharedHandle) -> IDirect3DTexture9
+        
+        -> IDirect3DTexture9 (Levels 0: the whole chain down to 1x1)."""
         ...
     def CreateVertexBuffer(self, Length: int, Usage: int, FVF: int, Pool: int, pSharedHandle: Any = ...) -> IDirect3DVertexBuffer9:
         """D3D9: HRESULT CreateVertexBuffer(UINT Length, DWORD Usage, DWORD FVF, D3DPOOL Pool, [out] IDirect3DVertexBuffer9** ppVertexBuffer, HANDLE* pSharedHandle)
@@ -2933,7 +2939,10 @@ class IDirect3DDevice9:
         
         Copy a render target into a SYSTEMMEM surface of the same size and format (§9)."""
         ...
-    def GetSamplerState(self, Sampler: Any, Type: Any) -> Any: ...
+    def GetSamplerState(self, Sampler: int, Type: int) -> int:
+        """D3D9: HRESULT GetSamplerState(DWORD Sampler, D3DSAMPLERSTATETYPE Type, [out] DWORD* pValue)
+        Python: GetSamplerState(Sampler, Type) -> int"""
+        ...
     def GetScissorRect(self) -> RECT:
         """D3D9: HRESULT GetScissorRect([out] RECT* pRect)
         Python: GetScissorRect() -> RECT"""
@@ -2948,10 +2957,16 @@ class IDirect3DDevice9:
         
         -> (vertex buffer or None, OffsetInBytes, Stride)."""
         ...
-    def GetTexture(self, Stage: Any) -> Any:
-        """The texture bound to sampler Stage, with a reference added, or None."""
+    def GetTexture(self, Stage: int) -> IDirect3DBaseTexture9:
+        """D3D9: HRESULT GetTexture(DWORD Stage, [out] IDirect3DBaseTexture9** ppTexture)
+        Python: GetTexture(Stage) -> IDirect3DBaseTexture9
+        
+        The texture bound to sampler Stage, with a reference added, or None."""
         ...
-    def GetTextureStageState(self, Stage: Any, Type: Any) -> Any: ...
+    def GetTextureStageState(self, Stage: int, Type: int) -> int:
+        """D3D9: HRESULT GetTextureStageState(DWORD Stage, D3DTEXTURESTAGESTATETYPE Type, [out] DWORD* pValue)
+        Python: GetTextureStageState(Stage, Type) -> int"""
+        ...
     def GetTransform(self, State: int) -> D3DMATRIX:
         """D3D9: HRESULT GetTransform(D3DTRANSFORMSTATETYPE State, [out] D3DMATRIX* pMatrix)
         Python: GetTransform(State) -> D3DMATRIX"""
@@ -3102,7 +3117,10 @@ class IDirect3DDevice9:
         Bind a render target; like D3D9, this resets the viewport and the scissor rectangle
         to the whole new target."""
         ...
-    def SetSamplerState(self, Sampler: Any, Type: Any, Value: Any) -> Any: ...
+    def SetSamplerState(self, Sampler: int, Type: int, Value: int) -> int:
+        """D3D9: HRESULT SetSamplerState(DWORD Sampler, D3DSAMPLERSTATETYPE Type, DWORD Value)
+        Python: SetSamplerState(Sampler, Type, Value) -> D3D_OK"""
+        ...
     def SetScissorRect(self, pRect: RECT | None) -> int:
         """D3D9: HRESULT SetScissorRect(CONST RECT* pRect)
         Python: SetScissorRect(pRect) -> D3D_OK"""
@@ -3115,12 +3133,18 @@ class IDirect3DDevice9:
         """D3D9: HRESULT SetStreamSource(UINT StreamNumber, IDirect3DVertexBuffer9* pStreamData, UINT OffsetInBytes, UINT Stride)
         Python: SetStreamSource(StreamNumber, pStreamData, OffsetInBytes, Stride) -> D3D_OK"""
         ...
-    def SetTexture(self, Stage: Any, pTexture: Any) -> Any:
-        """Bind a texture to sampler Stage (0..15, D3DDMAPSAMPLER, D3DVERTEXTEXTURESAMPLER0..3);
+    def SetTexture(self, Stage: int, pTexture: IDirect3DBaseTexture9 | None) -> int:
+        """D3D9: HRESULT SetTexture(DWORD Stage, IDirect3DBaseTexture9* pTexture)
+        Python: SetTexture(Stage, pTexture) -> D3D_OK
+        
+        Bind a texture to sampler Stage (0..15, D3DDMAPSAMPLER, D3DVERTEXTEXTURESAMPLER0..3);
         None unbinds. Binding does not add a reference (Wine device.c test_refcount)."""
         ...
-    def SetTextureStageState(self, Stage: Any, Type: Any, Value: Any) -> Any:
-        """A D3DTSS_* state of texture stage Stage (0..7); d3d9emu/texstages.py."""
+    def SetTextureStageState(self, Stage: int, Type: int, Value: int) -> int:
+        """D3D9: HRESULT SetTextureStageState(DWORD Stage, D3DTEXTURESTAGESTATETYPE Type, DWORD Value)
+        Python: SetTextureStageState(Stage, Type, Value) -> D3D_OK
+        
+        A D3DTSS_* state of texture stage Stage (0..7); d3d9emu/texstages.py."""
         ...
     def SetTransform(self, State: int, pMatrix: D3DMATRIX | None) -> int:
         """D3D9: HRESULT SetTransform(D3DTRANSFORMSTATETYPE State, CONST D3DMATRIX* pMatrix)
@@ -3164,7 +3188,10 @@ class IDirect3DDevice9:
         """D3D9: HRESULT TestCooperativeLevel()
         Python: TestCooperativeLevel() -> D3D_OK"""
         ...
-    def UpdateTexture(self, pSourceTexture: Any, pDestinationTexture: Any) -> Any: ...
+    def UpdateTexture(self, pSourceTexture: IDirect3DBaseTexture9 | None, pDestinationTexture: IDirect3DBaseTexture9 | None) -> int:
+        """D3D9: HRESULT UpdateTexture(IDirect3DBaseTexture9* pSourceTexture, IDirect3DBaseTexture9* pDestinationTexture)
+        Python: UpdateTexture(pSourceTexture, pDestinationTexture) -> D3D_OK"""
+        ...
     def __del__(self) -> Any: ...
     def __init__(self, d3d: Any, devtype: Any, hwnd: Any, flags: Any, pp: Any) -> None: ...
     def capture_frames(self, folder: Any) -> Any:
@@ -3514,34 +3541,67 @@ class IDirect3DPixelShader9:
 
 class IDirect3DBaseTexture9:
     """What every texture type shares: levels, LOD, the autogen filter, priority."""
-    def AddRef(self) -> Any:
+    def AddRef(self) -> int:
         """D3D9: ULONG AddRef()
         Python: AddRef() -> int"""
         ...
-    def GenerateMipSubLevels(self) -> Any:
-        """Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
+    def GenerateMipSubLevels(self) -> None:
+        """D3D9: void GenerateMipSubLevels()
+        Python: GenerateMipSubLevels() -> None
+        
+        Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
         ...
-    def GetAutoGenFilterType(self) -> Any: ...
-    def GetDevice(self) -> Any: ...
-    def GetLOD(self) -> Any: ...
-    def GetLevelCount(self) -> Any: ...
-    def GetPriority(self) -> Any: ...
-    def GetType(self) -> Any: ...
-    def PreLoad(self) -> Any: ...
+    def GetAutoGenFilterType(self) -> int:
+        """D3D9: D3DTEXTUREFILTERTYPE GetAutoGenFilterType()
+        Python: GetAutoGenFilterType() -> int"""
+        ...
+    def GetDevice(self) -> IDirect3DDevice9:
+        """D3D9: HRESULT GetDevice([out] IDirect3DDevice9** ppDevice)
+        Python: GetDevice() -> IDirect3DDevice9"""
+        ...
+    def GetLOD(self) -> int:
+        """D3D9: DWORD GetLOD()
+        Python: GetLOD() -> int"""
+        ...
+    def GetLevelCount(self) -> int:
+        """D3D9: DWORD GetLevelCount()
+        Python: GetLevelCount() -> int"""
+        ...
+    def GetPriority(self) -> int:
+        """D3D9: DWORD GetPriority()
+        Python: GetPriority() -> int"""
+        ...
+    def GetType(self) -> int:
+        """D3D9: D3DRESOURCETYPE GetType()
+        Python: GetType() -> int"""
+        ...
+    def PreLoad(self) -> None:
+        """D3D9: void PreLoad()
+        Python: PreLoad() -> None"""
+        ...
     def QueryInterface(self, riid: Any = ...) -> Any:
         """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
         Python: QueryInterface(riid) -> Any"""
         ...
-    def Release(self) -> Any:
+    def Release(self) -> int:
         """D3D9: ULONG Release()
         Python: Release() -> int"""
         ...
-    def SetAutoGenFilterType(self, FilterType: Any) -> Any: ...
-    def SetLOD(self, LODNew: Any) -> Any:
-        """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
+    def SetAutoGenFilterType(self, FilterType: int) -> int:
+        """D3D9: HRESULT SetAutoGenFilterType(D3DTEXTUREFILTERTYPE FilterType)
+        Python: SetAutoGenFilterType(FilterType) -> D3D_OK"""
+        ...
+    def SetLOD(self, LODNew: int) -> int:
+        """D3D9: DWORD SetLOD(DWORD LODNew)
+        Python: SetLOD(LODNew) -> int
+        
+        The most detailed level sampled (clamped to the chain); returns the old LOD. Only
         D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
         ...
-    def SetPriority(self, PriorityNew: Any) -> Any: ...
+    def SetPriority(self, PriorityNew: int) -> int:
+        """D3D9: DWORD SetPriority(DWORD PriorityNew)
+        Python: SetPriority(PriorityNew) -> int"""
+        ...
     def __init__(self) -> None: ...
     def __repr__(self) -> Any: ...
     @property
@@ -3549,48 +3609,98 @@ class IDirect3DBaseTexture9:
     @property
     def released(self) -> Any: ...
     def sampling_levels(self, face: Any = ...) -> Any:
-        """The level surfaces the devices sample, the whole chain (an autogen texture's hidden
+        """d3d9emu extension (no D3D9 counterpart).
+        
+        The level surfaces the devices sample, the whole chain (an autogen texture's hidden
         levels rebuilt first if level 0 changed)."""
         ...
 
 class IDirect3DTexture9(IDirect3DBaseTexture9):
     """What every texture type shares: levels, LOD, the autogen filter, priority."""
-    def AddDirtyRect(self, pDirtyRect: Any = ...) -> Any: ...
-    def AddRef(self) -> Any:
+    def AddDirtyRect(self, pDirtyRect: RECT | None = ...) -> int:
+        """D3D9: HRESULT AddDirtyRect(CONST RECT* pDirtyRect)
+        Python: AddDirtyRect(pDirtyRect) -> D3D_OK"""
+        ...
+    def AddRef(self) -> int:
         """D3D9: ULONG AddRef()
         Python: AddRef() -> int"""
         ...
-    def GenerateMipSubLevels(self) -> Any:
-        """Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
+    def GenerateMipSubLevels(self) -> None:
+        """D3D9: void GenerateMipSubLevels()
+        Python: GenerateMipSubLevels() -> None
+        
+        Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
         ...
-    def GetAutoGenFilterType(self) -> Any: ...
-    def GetDevice(self) -> Any: ...
-    def GetLOD(self) -> Any: ...
-    def GetLevelCount(self) -> Any: ...
-    def GetLevelDesc(self, Level: Any) -> Any: ...
-    def GetPriority(self) -> Any: ...
-    def GetSurfaceLevel(self, Level: Any) -> Any: ...
-    def GetType(self) -> Any: ...
-    def LockRect(self, Level: Any, pRect: Any = ..., Flags: Any = ...) -> Any:
-        """-> D3DLOCKED_RECT of level Level: Pitch and pBits, a writable numpy uint8 view
+    def GetAutoGenFilterType(self) -> int:
+        """D3D9: D3DTEXTUREFILTERTYPE GetAutoGenFilterType()
+        Python: GetAutoGenFilterType() -> int"""
+        ...
+    def GetDevice(self) -> IDirect3DDevice9:
+        """D3D9: HRESULT GetDevice([out] IDirect3DDevice9** ppDevice)
+        Python: GetDevice() -> IDirect3DDevice9"""
+        ...
+    def GetLOD(self) -> int:
+        """D3D9: DWORD GetLOD()
+        Python: GetLOD() -> int"""
+        ...
+    def GetLevelCount(self) -> int:
+        """D3D9: DWORD GetLevelCount()
+        Python: GetLevelCount() -> int"""
+        ...
+    def GetLevelDesc(self, Level: int) -> D3DSURFACE_DESC:
+        """D3D9: HRESULT GetLevelDesc(UINT Level, [out] D3DSURFACE_DESC* pDesc)
+        Python: GetLevelDesc(Level) -> D3DSURFACE_DESC"""
+        ...
+    def GetPriority(self) -> int:
+        """D3D9: DWORD GetPriority()
+        Python: GetPriority() -> int"""
+        ...
+    def GetSurfaceLevel(self, Level: int) -> IDirect3DSurface9:
+        """D3D9: HRESULT GetSurfaceLevel(UINT Level, [out] IDirect3DSurface9** ppSurfaceLevel)
+        Python: GetSurfaceLevel(Level) -> IDirect3DSurface9"""
+        ...
+    def GetType(self) -> int:
+        """D3D9: D3DRESOURCETYPE GetType()
+        Python: GetType() -> int"""
+        ...
+    def LockRect(self, Level: int, pRect: RECT | None = ..., Flags: int = ...) -> D3DLOCKED_RECT:
+        """D3D9: HRESULT LockRect(UINT Level, [out] D3DLOCKED_RECT* pLockedRect, CONST RECT* pRect, DWORD Flags)
+        Python: LockRect(Level, pRect, Flags) -> D3DLOCKED_RECT
+        
+        -> D3DLOCKED_RECT of level Level: Pitch and pBits, a writable numpy uint8 view
         (rows of Pitch bytes; rows of 4x4 blocks for DXT) - zero copy."""
         ...
-    def PreLoad(self) -> Any: ...
+    def PreLoad(self) -> None:
+        """D3D9: void PreLoad()
+        Python: PreLoad() -> None"""
+        ...
     def QueryInterface(self, riid: Any = ...) -> Any:
         """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
         Python: QueryInterface(riid) -> Any"""
         ...
-    def Release(self) -> Any:
+    def Release(self) -> int:
         """D3D9: ULONG Release()
         Python: Release() -> int"""
         ...
-    def SetAutoGenFilterType(self, FilterType: Any) -> Any: ...
-    def SetLOD(self, LODNew: Any) -> Any:
-        """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
+    def SetAutoGenFilterType(self, FilterType: int) -> int:
+        """D3D9: HRESULT SetAutoGenFilterType(D3DTEXTUREFILTERTYPE FilterType)
+        Python: SetAutoGenFilterType(FilterType) -> D3D_OK"""
+        ...
+    def SetLOD(self, LODNew: int) -> int:
+        """D3D9: DWORD SetLOD(DWORD LODNew)
+        Python: SetLOD(LODNew) -> int
+        
+        The most detailed level sampled (clamped to the chain); returns the old LOD. Only
         D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
         ...
-    def SetPriority(self, PriorityNew: Any) -> Any: ...
-    def UnlockRect(self, Level: Any) -> Any: ...
+    def SetPriority(self, PriorityNew: int) -> int:
+        """D3D9: DWORD SetPriority(DWORD PriorityNew)
+        Python: SetPriority(PriorityNew) -> int"""
+        ...
+    def UnlockRect(self, Level: int) -> int:
+        """D3D9: HRESULT UnlockRect(UINT Level)
+        Python: UnlockRect(Level) -> D3D_OK"""
+        ...
     def __init__(self, device: Any, Width: Any, Height: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any) -> None: ...
     def __repr__(self) -> Any: ...
     @property
@@ -3598,45 +3708,95 @@ class IDirect3DTexture9(IDirect3DBaseTexture9):
     @property
     def released(self) -> Any: ...
     def sampling_levels(self, face: Any = ...) -> Any:
-        """The level surfaces the devices sample, the whole chain (an autogen texture's hidden
+        """d3d9emu extension (no D3D9 counterpart).
+        
+        The level surfaces the devices sample, the whole chain (an autogen texture's hidden
         levels rebuilt first if level 0 changed)."""
         ...
 
 class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
     """Six square faces (D3DCUBEMAP_FACE_POSITIVE_X .. NEGATIVE_Z), each a mip chain."""
-    def AddDirtyRect(self, FaceType: Any, pDirtyRect: Any = ...) -> Any: ...
-    def AddRef(self) -> Any:
+    def AddDirtyRect(self, FaceType: int, pDirtyRect: RECT | None = ...) -> int:
+        """D3D9: HRESULT AddDirtyRect(D3DCUBEMAP_FACES FaceType, CONST RECT* pDirtyRect)
+        Python: AddDirtyRect(FaceType, pDirtyRect) -> D3D_OK"""
+        ...
+    def AddRef(self) -> int:
         """D3D9: ULONG AddRef()
         Python: AddRef() -> int"""
         ...
-    def GenerateMipSubLevels(self) -> Any:
-        """Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
+    def GenerateMipSubLevels(self) -> None:
+        """D3D9: void GenerateMipSubLevels()
+        Python: GenerateMipSubLevels() -> None
+        
+        Rebuild an autogen texture's hidden levels from level 0 now (box filter)."""
         ...
-    def GetAutoGenFilterType(self) -> Any: ...
-    def GetCubeMapSurface(self, FaceType: Any, Level: Any) -> Any: ...
-    def GetDevice(self) -> Any: ...
-    def GetLOD(self) -> Any: ...
-    def GetLevelCount(self) -> Any: ...
-    def GetLevelDesc(self, Level: Any) -> Any: ...
-    def GetPriority(self) -> Any: ...
-    def GetType(self) -> Any: ...
-    def LockRect(self, FaceType: Any, Level: Any, pRect: Any = ..., Flags: Any = ...) -> Any: ...
-    def PreLoad(self) -> Any: ...
+    def GetAutoGenFilterType(self) -> int:
+        """D3D9: D3DTEXTUREFILTERTYPE GetAutoGenFilterType()
+        Python: GetAutoGenFilterType() -> int"""
+        ...
+    def GetCubeMapSurface(self, FaceType: int, Level: int) -> IDirect3DSurface9:
+        """D3D9: HRESULT GetCubeMapSurface(D3DCUBEMAP_FACES FaceType, UINT Level, [out] IDirect3DSurface9** ppCubeMapSurface)
+        Python: GetCubeMapSurface(FaceType, Level) -> IDirect3DSurface9"""
+        ...
+    def GetDevice(self) -> IDirect3DDevice9:
+        """D3D9: HRESULT GetDevice([out] IDirect3DDevice9** ppDevice)
+        Python: GetDevice() -> IDirect3DDevice9"""
+        ...
+    def GetLOD(self) -> int:
+        """D3D9: DWORD GetLOD()
+        Python: GetLOD() -> int"""
+        ...
+    def GetLevelCount(self) -> int:
+        """D3D9: DWORD GetLevelCount()
+        Python: GetLevelCount() -> int"""
+        ...
+    def GetLevelDesc(self, Level: int) -> D3DSURFACE_DESC:
+        """D3D9: HRESULT GetLevelDesc(UINT Level, [out] D3DSURFACE_DESC* pDesc)
+        Python: GetLevelDesc(Level) -> D3DSURFACE_DESC"""
+        ...
+    def GetPriority(self) -> int:
+        """D3D9: DWORD GetPriority()
+        Python: GetPriority() -> int"""
+        ...
+    def GetType(self) -> int:
+        """D3D9: D3DRESOURCETYPE GetType()
+        Python: GetType() -> int"""
+        ...
+    def LockRect(self, FaceType: int, Level: int, pRect: RECT | None = ..., Flags: int = ...) -> D3DLOCKED_RECT:
+        """D3D9: HRESULT LockRect(D3DCUBEMAP_FACES FaceType, UINT Level, [out] D3DLOCKED_RECT* pLockedRect, CONST RECT* pRect, DWORD Flags)
+        Python: LockRect(FaceType, Level, pRect, Flags) -> D3DLOCKED_RECT"""
+        ...
+    def PreLoad(self) -> None:
+        """D3D9: void PreLoad()
+        Python: PreLoad() -> None"""
+        ...
     def QueryInterface(self, riid: Any = ...) -> Any:
         """D3D9: HRESULT QueryInterface(REFIID riid, [out] void** ppvObj)
         Python: QueryInterface(riid) -> Any"""
         ...
-    def Release(self) -> Any:
+    def Release(self) -> int:
         """D3D9: ULONG Release()
         Python: Release() -> int"""
         ...
-    def SetAutoGenFilterType(self, FilterType: Any) -> Any: ...
-    def SetLOD(self, LODNew: Any) -> Any:
-        """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
+    def SetAutoGenFilterType(self, FilterType: int) -> int:
+        """D3D9: HRESULT SetAutoGenFilterType(D3DTEXTUREFILTERTYPE FilterType)
+        Python: SetAutoGenFilterType(FilterType) -> D3D_OK"""
+        ...
+    def SetLOD(self, LODNew: int) -> int:
+        """D3D9: DWORD SetLOD(DWORD LODNew)
+        Python: SetLOD(LODNew) -> int
+        
+        The most detailed level sampled (clamped to the chain); returns the old LOD. Only
         D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
         ...
-    def SetPriority(self, PriorityNew: Any) -> Any: ...
-    def UnlockRect(self, FaceType: Any, Level: Any) -> Any: ...
+    def SetPriority(self, PriorityNew: int) -> int:
+        """D3D9: DWORD SetPriority(DWORD PriorityNew)
+        Python: SetPriority(PriorityNew) -> int"""
+        ...
+    def UnlockRect(self, FaceType: int, Level: int) -> int:
+        """D3D9: HRESULT UnlockRect(D3DCUBEMAP_FACES FaceType, UINT Level)
+        Python: UnlockRect(FaceType, Level) -> D3D_OK"""
+        ...
     def __init__(self, device: Any, EdgeLength: Any, Levels: Any, Usage: Any, Format: Any, Pool: Any) -> None: ...
     def __repr__(self) -> Any: ...
     @property
@@ -3644,7 +3804,9 @@ class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
     @property
     def released(self) -> Any: ...
     def sampling_levels(self, face: Any = ...) -> Any:
-        """The level surfaces the devices sample, the whole chain (an autogen texture's hidden
+        """d3d9emu extension (no D3D9 counterpart).
+        
+        The level surfaces the devices sample, the whole chain (an autogen texture's hidden
         levels rebuilt first if level 0 changed)."""
         ...
 
@@ -4635,62 +4797,108 @@ def D3DXCreateEffectPool() -> ID3DXEffectPool:
     A new ID3DXEffectPool (the out-parameter returned)."""
     ...
 
-def D3DXCreateTextureFromFile(pDevice: Any, pSrcFile: Any) -> Any:
-    """-> IDirect3DTexture9 from an image file (BMP, PNG, JPEG, TGA, DDS, ...): the image's
+def D3DXCreateTextureFromFile(pDevice: IDirect3DDevice9 | None, pSrcFile: str) -> IDirect3DTexture9:
+    """D3D9: HRESULT D3DXCreateTextureFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, [out] LPDIRECT3DTEXTURE9* ppTexture)
+    Python: D3DXCreateTextureFromFile(pDevice, pSrcFile) -> IDirect3DTexture9
+    
+    -> IDirect3DTexture9 from an image file (BMP, PNG, JPEG, TGA, DDS, ...): the image's
     size rounded up to powers of two, the whole mip chain, D3DPOOL_MANAGED."""
     ...
 
-def D3DXCreateTextureFromFileEx(pDevice: Any, pSrcFile: Any, Width: Any, Height: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any, Filter: Any, MipFilter: Any, ColorKey: Any, pSrcInfo: Any = ..., pPalette: Any = ...) -> Any:
-    """-> IDirect3DTexture9. pSrcInfo, when a D3DXIMAGE_INFO, is filled with the file's
+def D3DXCreateTextureFromFileEx(pDevice: IDirect3DDevice9 | None, pSrcFile: str, Width: int, Height: int, MipLevels: int, Usage: int, Format: int, Pool: int, Filter: int, MipFilter: int, ColorKey: int | D3DXCOLOR, pSrcInfo: D3DXIMAGE_INFO | None = ..., pPalette: Any = ...) -> IDirect3DTexture9:
+    """D3D9: HRESULT D3DXCreateTextureFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DTEXTURE9* ppTexture)
+    Python: D3DXCreateTextureFromFileEx(pDevice, pSrcFile, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo, pPalette) -> IDirect3DTexture9
+    
+    -> IDirect3DTexture9. pSrcInfo, when a D3DXIMAGE_INFO, is filled with the file's
     description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
     ...
 
-def D3DXCreateTextureFromFileInMemory(pDevice: Any, pSrcData: Any, SrcDataSize: Any) -> Any: ...
-
-def D3DXCreateTextureFromFileInMemoryEx(pDevice: Any, pSrcData: Any, SrcDataSize: Any, Width: Any, Height: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any, Filter: Any, MipFilter: Any, ColorKey: Any, pSrcInfo: Any = ..., pPalette: Any = ...) -> Any: ...
-
-def D3DXCreateCubeTextureFromFile(pDevice: Any, pSrcFile: Any) -> Any:
-    """-> IDirect3DCubeTexture9 from a DDS cube map."""
+def D3DXCreateTextureFromFileInMemory(pDevice: IDirect3DDevice9 | None, pSrcData: Any, SrcDataSize: int) -> IDirect3DTexture9:
+    """D3D9: HRESULT D3DXCreateTextureFromFileInMemory(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataSize, [out] LPDIRECT3DTEXTURE9* ppTexture)
+    Python: D3DXCreateTextureFromFileInMemory(pDevice, pSrcData, SrcDataSize) -> IDirect3DTexture9"""
     ...
 
-def D3DXCreateCubeTextureFromFileEx(pDevice: Any, pSrcFile: Any, Size: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any, Filter: Any, MipFilter: Any, ColorKey: Any, pSrcInfo: Any = ..., pPalette: Any = ...) -> Any: ...
-
-def D3DXCreateCubeTextureFromFileInMemory(pDevice: Any, pSrcData: Any, SrcDataSize: Any) -> Any: ...
-
-def D3DXCreateTexture(pDevice: Any, Width: Any, Height: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any) -> Any:
-    """-> IDirect3DTexture9 after D3DXCheckTextureRequirements' adjustments."""
+def D3DXCreateTextureFromFileInMemoryEx(pDevice: IDirect3DDevice9 | None, pSrcData: Any, SrcDataSize: int, Width: int, Height: int, MipLevels: int, Usage: int, Format: int, Pool: int, Filter: int, MipFilter: int, ColorKey: int | D3DXCOLOR, pSrcInfo: D3DXIMAGE_INFO | None = ..., pPalette: Any = ...) -> IDirect3DTexture9:
+    """D3D9: HRESULT D3DXCreateTextureFromFileInMemoryEx(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataSize, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DTEXTURE9* ppTexture)
+    Python: D3DXCreateTextureFromFileInMemoryEx(pDevice, pSrcData, SrcDataSize, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo, pPalette) -> IDirect3DTexture9"""
     ...
 
-def D3DXCreateCubeTexture(pDevice: Any, Size: Any, MipLevels: Any, Usage: Any, Format: Any, Pool: Any) -> Any: ...
-
-def D3DXCheckTextureRequirements(pDevice: Any, pWidth: Any, pHeight: Any, pNumMipLevels: Any, Usage: Any, pFormat: Any, Pool: Any) -> Any:
-    """-> (width, height, levels, format) D3DXCreateTexture would use for the requested
-    values (D3DX's in/out parameters, returned)."""
+def D3DXCreateCubeTextureFromFile(pDevice: IDirect3DDevice9 | None, pSrcFile: str) -> IDirect3DCubeTexture9:
+    """D3D9: HRESULT D3DXCreateCubeTextureFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+    Python: D3DXCreateCubeTextureFromFile(pDevice, pSrcFile) -> IDirect3DCubeTexture9
+    
+    -> IDirect3DCubeTexture9 from a DDS cube map."""
     ...
 
-def D3DXFilterTexture(pBaseTexture: Any, pPalette: Any, SrcLevel: Any, Filter: Any) -> Any:
-    """Rebuild every level below SrcLevel (D3DX_DEFAULT: 0) from the one above it with Filter
+def D3DXCreateCubeTextureFromFileEx(pDevice: IDirect3DDevice9 | None, pSrcFile: str, Size: int, MipLevels: int, Usage: int, Format: int, Pool: int, Filter: int, MipFilter: int, ColorKey: int | D3DXCOLOR, pSrcInfo: D3DXIMAGE_INFO | None = ..., pPalette: Any = ...) -> IDirect3DCubeTexture9:
+    """D3D9: HRESULT D3DXCreateCubeTextureFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, UINT Size, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+    Python: D3DXCreateCubeTextureFromFileEx(pDevice, pSrcFile, Size, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo, pPalette) -> IDirect3DCubeTexture9"""
+    ...
+
+def D3DXCreateCubeTextureFromFileInMemory(pDevice: IDirect3DDevice9 | None, pSrcData: Any, SrcDataSize: int) -> IDirect3DCubeTexture9:
+    """D3D9: HRESULT D3DXCreateCubeTextureFromFileInMemory(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataSize, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+    Python: D3DXCreateCubeTextureFromFileInMemory(pDevice, pSrcData, SrcDataSize) -> IDirect3DCubeTexture9"""
+    ...
+
+def D3DXCreateTexture(pDevice: IDirect3DDevice9 | None, Width: int, Height: int, MipLevels: int, Usage: int, Format: int, Pool: int) -> IDirect3DTexture9:
+    """D3D9: HRESULT D3DXCreateTexture(LPDIRECT3DDEVICE9 pDevice, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] LPDIRECT3DTEXTURE9* ppTexture)
+    Python: D3DXCreateTexture(pDevice, Width, Height, MipLevels, Usage, Format, Pool) -> IDirect3DTexture9
+    
+    -> IDirect3DTexture9 after D3DXCheckTextureRequirements' adjustments."""
+    ...
+
+def D3DXCreateCubeTexture(pDevice: IDirect3DDevice9 | None, Size: int, MipLevels: int, Usage: int, Format: int, Pool: int) -> IDirect3DCubeTexture9:
+    """D3D9: HRESULT D3DXCreateCubeTexture(LPDIRECT3DDEVICE9 pDevice, UINT Size, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+    Python: D3DXCreateCubeTexture(pDevice, Size, MipLevels, Usage, Format, Pool) -> IDirect3DCubeTexture9"""
+    ...
+
+def D3DXCheckTextureRequirements(pDevice: IDirect3DDevice9 | None, pWidth: Any, pHeight: Any, pNumMipLevels: Any, Usage: int, pFormat: Any, Pool: int) -> tuple[int, int, int, int]:
+    """D3D9: HRESULT D3DXCheckTextureRequirements(LPDIRECT3DDEVICE9 pDevice, [out] UINT* pWidth, [out] UINT* pHeight, [out] UINT* pNumMipLevels, DWORD Usage, [out] D3DFORMAT* pFormat, D3DPOOL Pool)
+    Python: D3DXCheckTextureRequirements(pDevice, pWidth, pHeight, pNumMipLevels, Usage, pFormat, Pool) -> (int, int, int, int)
+    
+    -> (width, height, levels, format) D3DXCreateTexture would use for the requested
+    values (D3DX's in/out parameters, returned; None or 0 for one of them is a NULL pointer,
+    asked as 0 / D3DFMT_UNKNOWN)."""
+    ...
+
+def D3DXFilterTexture(pBaseTexture: Any, pPalette: Any, SrcLevel: int, Filter: int) -> int:
+    """D3D9: HRESULT D3DXFilterTexture(LPDIRECT3DBASETEXTURE9 pBaseTexture, CONST PALETTEENTRY* pPalette, UINT SrcLevel, DWORD Filter)
+    Python: D3DXFilterTexture(pBaseTexture, pPalette, SrcLevel, Filter) -> D3D_OK
+    
+    Rebuild every level below SrcLevel (D3DX_DEFAULT: 0) from the one above it with Filter
     (D3DX_DEFAULT: BOX)."""
     ...
 
-def D3DXFillTexture(pTexture: Any, pFunction: Any, pData: Any = ...) -> Any:
-    """Fill every level of a texture from a Python function called once per texel as
+def D3DXFillTexture(pTexture: IDirect3DTexture9 | None, pFunction: Any, pData: Any = ...) -> int:
+    """D3D9: HRESULT D3DXFillTexture(LPDIRECT3DTEXTURE9 pTexture, LPD3DXFILL2D pFunction, LPVOID pData)
+    Python: D3DXFillTexture(pTexture, pFunction, pData) -> D3D_OK
+    
+    Fill every level of a texture from a Python function called once per texel as
     ``pFunction(pOut, pTexCoord, pTexelSize, pData)``: pTexCoord (a D3DXVECTOR2) is the texel's
     centre ((x + 0.5) / width, (y + 0.5) / height) and pTexelSize (1 / width, 1 / height); the
     function writes the colour (r, g, b, a) into pOut (a D3DXVECTOR4), as the C callback does."""
     ...
 
-def D3DXSaveTextureToFile(pDestFile: Any, DestFormat: Any, pSrcTexture: Any, pSrcPalette: Any = ...) -> Any:
-    """Save a texture: DDS keeps every level (and face) in the texture's format; the other
+def D3DXSaveTextureToFile(pDestFile: str, DestFormat: int, pSrcTexture: Any, pSrcPalette: Any = ...) -> int:
+    """D3D9: HRESULT D3DXSaveTextureToFile(LPCSTR pDestFile, D3DXIMAGE_FILEFORMAT DestFormat, LPDIRECT3DBASETEXTURE9 pSrcTexture, CONST PALETTEENTRY* pSrcPalette)
+    Python: D3DXSaveTextureToFile(pDestFile, DestFormat, pSrcTexture, pSrcPalette) -> D3D_OK
+    
+    Save a texture: DDS keeps every level (and face) in the texture's format; the other
     formats (PNG, BMP, JPG, TGA, PPM) save level 0 (a cube map's first face) as
     D3DXSaveSurfaceToFile does."""
     ...
 
-def D3DXGetImageInfoFromFile(pSrcFile: Any) -> Any:
-    """-> D3DXIMAGE_INFO of an image file."""
+def D3DXGetImageInfoFromFile(pSrcFile: str) -> D3DXIMAGE_INFO:
+    """D3D9: HRESULT D3DXGetImageInfoFromFile(LPCSTR pSrcFile, [out] D3DXIMAGE_INFO* pSrcInfo)
+    Python: D3DXGetImageInfoFromFile(pSrcFile) -> D3DXIMAGE_INFO
+    
+    -> D3DXIMAGE_INFO of an image file."""
     ...
 
-def D3DXGetImageInfoFromFileInMemory(pSrcData: Any, SrcDataSize: Any) -> Any: ...
+def D3DXGetImageInfoFromFileInMemory(pSrcData: Any, SrcDataSize: int) -> D3DXIMAGE_INFO:
+    """D3D9: HRESULT D3DXGetImageInfoFromFileInMemory(LPCVOID pSrcData, UINT SrcDataSize, [out] D3DXIMAGE_INFO* pSrcInfo)
+    Python: D3DXGetImageInfoFromFileInMemory(pSrcData, SrcDataSize) -> D3DXIMAGE_INFO"""
+    ...
 
 def DirectInput8Create(hinst: Any, dwVersion: int, riidltf: Any, pUnkOuter: Any = ...) -> Any:
     """D3D9: HRESULT DirectInput8Create(HINSTANCE hinst, DWORD dwVersion, REFIID riidltf, [out] LPVOID* ppvOut, LPUNKNOWN punkOuter)

@@ -20,6 +20,20 @@ DWORD SetPriority(DWORD priority)
 void PreLoad()
 D3DRESOURCETYPE GetType()
 """
+# IDirect3DResource9 (as d3d9.h names its parameters) and IDirect3DBaseTexture9
+_BASE_TEXTURE = """
+HRESULT GetDevice([out] IDirect3DDevice9** ppDevice)
+DWORD SetPriority(DWORD PriorityNew)
+DWORD GetPriority()
+void PreLoad()
+D3DRESOURCETYPE GetType()
+DWORD SetLOD(DWORD LODNew)
+DWORD GetLOD()
+DWORD GetLevelCount()
+HRESULT SetAutoGenFilterType(D3DTEXTUREFILTERTYPE FilterType)
+D3DTEXTUREFILTERTYPE GetAutoGenFilterType()
+void GenerateMipSubLevels()
+"""
 
 PROTOTYPES = {
     "IDirect3D9": _UNKNOWN + """
@@ -116,6 +130,15 @@ HRESULT SetPixelShaderConstantI(UINT StartRegister, CONST int* pConstantData, UI
 HRESULT GetPixelShaderConstantI(UINT StartRegister, [out] int* pConstantData, UINT Vector4iCount)
 HRESULT SetPixelShaderConstantB(UINT StartRegister, CONST BOOL* pConstantData, UINT BoolCount)
 HRESULT GetPixelShaderConstantB(UINT StartRegister, [out] BOOL* pConstantData, UINT BoolCount)
+HRESULT CreateTexture(UINT Width, UINT Height, UINT Levels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] IDirect3DTexture9** ppTexture, HANDLE* pSharedHandle)
+HRESULT CreateCubeTexture(UINT EdgeLength, UINT Levels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] IDirect3DCubeTexture9** ppCubeTexture, HANDLE* pSharedHandle)
+HRESULT UpdateTexture(IDirect3DBaseTexture9* pSourceTexture, IDirect3DBaseTexture9* pDestinationTexture)
+HRESULT SetTexture(DWORD Stage, IDirect3DBaseTexture9* pTexture)
+HRESULT GetTexture(DWORD Stage, [out] IDirect3DBaseTexture9** ppTexture)
+HRESULT SetSamplerState(DWORD Sampler, D3DSAMPLERSTATETYPE Type, DWORD Value)
+HRESULT GetSamplerState(DWORD Sampler, D3DSAMPLERSTATETYPE Type, [out] DWORD* pValue)
+HRESULT SetTextureStageState(DWORD Stage, D3DTEXTURESTAGESTATETYPE Type, DWORD Value)
+HRESULT GetTextureStageState(DWORD Stage, D3DTEXTURESTAGESTATETYPE Type, [out] DWORD* pValue)
 """,
     "IDirect3DVertexBuffer9": _UNKNOWN + _RESOURCE + """
 HRESULT Lock(UINT OffsetToLock, UINT SizeToLock, [out] void** ppbData, DWORD Flags)
@@ -126,6 +149,21 @@ HRESULT GetDesc([out] D3DVERTEXBUFFER_DESC* pDesc)
 HRESULT Lock(UINT OffsetToLock, UINT SizeToLock, [out] void** ppbData, DWORD Flags)
 HRESULT Unlock()
 HRESULT GetDesc([out] D3DINDEXBUFFER_DESC* pDesc)
+""",
+    "IDirect3DBaseTexture9": _UNKNOWN + _BASE_TEXTURE,
+    "IDirect3DTexture9": _UNKNOWN + _BASE_TEXTURE + """
+HRESULT GetLevelDesc(UINT Level, [out] D3DSURFACE_DESC* pDesc)
+HRESULT GetSurfaceLevel(UINT Level, [out] IDirect3DSurface9** ppSurfaceLevel)
+HRESULT LockRect(UINT Level, [out] D3DLOCKED_RECT* pLockedRect, CONST RECT* pRect, DWORD Flags)
+HRESULT UnlockRect(UINT Level)
+HRESULT AddDirtyRect(CONST RECT* pDirtyRect)
+""",
+    "IDirect3DCubeTexture9": _UNKNOWN + _BASE_TEXTURE + """
+HRESULT GetLevelDesc(UINT Level, [out] D3DSURFACE_DESC* pDesc)
+HRESULT GetCubeMapSurface(D3DCUBEMAP_FACES FaceType, UINT Level, [out] IDirect3DSurface9** ppCubeMapSurface)
+HRESULT LockRect(D3DCUBEMAP_FACES FaceType, UINT Level, [out] D3DLOCKED_RECT* pLockedRect, CONST RECT* pRect, DWORD Flags)
+HRESULT UnlockRect(D3DCUBEMAP_FACES FaceType, UINT Level)
+HRESULT AddDirtyRect(D3DCUBEMAP_FACES FaceType, CONST RECT* pDirtyRect)
 """,
     "IDirect3DSurface9": _UNKNOWN + """
 HRESULT GetDevice([out] IDirect3DDevice9** ppDevice)
@@ -353,12 +391,28 @@ HRESULT D3DXCreateEffectEx(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT Src
 HRESULT D3DXCreateEffectFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
 HRESULT D3DXCreateEffectFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, CONST D3DXMACRO* pDefines, LPD3DXINCLUDE pInclude, LPCSTR pSkipConstants, DWORD Flags, LPD3DXEFFECTPOOL pPool, [out] LPD3DXEFFECT* ppEffect, [out] LPD3DXBUFFER* ppCompilationErrors)
 HRESULT D3DXCreateEffectPool([out] LPD3DXEFFECTPOOL* ppPool)
+HRESULT D3DXCreateTextureFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, [out] LPDIRECT3DTEXTURE9* ppTexture)
+HRESULT D3DXCreateTextureFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DTEXTURE9* ppTexture)
+HRESULT D3DXCreateTextureFromFileInMemory(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataSize, [out] LPDIRECT3DTEXTURE9* ppTexture)
+HRESULT D3DXCreateTextureFromFileInMemoryEx(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataSize, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DTEXTURE9* ppTexture)
+HRESULT D3DXCreateCubeTextureFromFile(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+HRESULT D3DXCreateCubeTextureFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, UINT Size, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+HRESULT D3DXCreateCubeTextureFromFileInMemory(LPDIRECT3DDEVICE9 pDevice, LPCVOID pSrcData, UINT SrcDataSize, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+HRESULT D3DXCreateTexture(LPDIRECT3DDEVICE9 pDevice, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] LPDIRECT3DTEXTURE9* ppTexture)
+HRESULT D3DXCreateCubeTexture(LPDIRECT3DDEVICE9 pDevice, UINT Size, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, [out] LPDIRECT3DCUBETEXTURE9* ppCubeTexture)
+HRESULT D3DXCheckTextureRequirements(LPDIRECT3DDEVICE9 pDevice, [out] UINT* pWidth, [out] UINT* pHeight, [out] UINT* pNumMipLevels, DWORD Usage, [out] D3DFORMAT* pFormat, D3DPOOL Pool)
+HRESULT D3DXFilterTexture(LPDIRECT3DBASETEXTURE9 pBaseTexture, CONST PALETTEENTRY* pPalette, UINT SrcLevel, DWORD Filter)
+HRESULT D3DXFillTexture(LPDIRECT3DTEXTURE9 pTexture, LPD3DXFILL2D pFunction, LPVOID pData)
+HRESULT D3DXSaveTextureToFile(LPCSTR pDestFile, D3DXIMAGE_FILEFORMAT DestFormat, LPDIRECT3DBASETEXTURE9 pSrcTexture, CONST PALETTEENTRY* pSrcPalette)
+HRESULT D3DXGetImageInfoFromFile(LPCSTR pSrcFile, [out] D3DXIMAGE_INFO* pSrcInfo)
+HRESULT D3DXGetImageInfoFromFileInMemory(LPCVOID pSrcData, UINT SrcDataSize, [out] D3DXIMAGE_INFO* pSrcInfo)
 """,
 }
 
 # d3d9emu's own methods (no D3D9 prototype): what help() says instead
 EXTENSIONS = {"capture_frames", "process_vertices", "set_options", "set_threads", "pixels", "to_rgba", "to_depth",
-              "state_keys", "discard_groups", "from_ctab", "sizeof", "FtoDW", "FtoDw", "HR", "numpy"}
+              "state_keys", "discard_groups", "from_ctab", "sizeof", "FtoDW", "FtoDw", "HR", "numpy",
+              "sampling_levels"}
 
 _PROTO = re.compile(r"^\s*(?P<ret>[\w* ]+?)\s*\b(?P<name>\w+)\((?P<params>.*)\)\s*$")
 
@@ -447,7 +501,8 @@ def _out_name(ctype):
                 "LPD3DXCONSTANTTABLE": "ID3DXConstantTable", "LPDIRECTINPUTDEVICE8": "IDirectInputDevice8",
                 "LPD3DXEFFECT": "ID3DXEffect", "LPD3DXEFFECTPOOL": "ID3DXEffectPool",
                 "LPDIRECT3DDEVICE9": "IDirect3DDevice9", "LPDIRECT3DPIXELSHADER9": "IDirect3DPixelShader9",
-                "LPDIRECT3DVERTEXSHADER9": "IDirect3DVertexShader9"}.get(base, base)
+                "LPDIRECT3DVERTEXSHADER9": "IDirect3DVertexShader9", "LPDIRECT3DTEXTURE9": "IDirect3DTexture9",
+                "LPDIRECT3DCUBETEXTURE9": "IDirect3DCubeTexture9"}.get(base, base)
     return python_type(base, out=True)
 
 
@@ -471,13 +526,15 @@ def python_type(ctype, out=False):
         return "str"
     if base in ("void", "LPVOID", "LPCVOID", "PVOID", "HWND", "HANDLE", "HMONITOR", "HDC", "HINSTANCE", "REFIID",
                 "REFGUID", "LPUNKNOWN", "LPD3DXINCLUDE", "LPD3DXSPRITE", "RGNDATA", "D3DGAMMARAMP", "PALETTEENTRY",
-                "LPCDIDATAFORMAT", "LPRECT", "LPDIRECT3DBASETEXTURE9", "LPD3DXEFFECTSTATEMANAGER"):
+                "LPCDIDATAFORMAT", "LPRECT", "LPDIRECT3DBASETEXTURE9", "LPD3DXEFFECTSTATEMANAGER",
+                "LPD3DXFILL2D"):
         return "Any" if base != "LPRECT" else "RECT | None"
     names = {"LPDIRECT3DDEVICE9": "IDirect3DDevice9", "LPDIRECT3DSURFACE9": "IDirect3DSurface9",
              "LPD3DXBASEMESH": "ID3DXMesh", "LPD3DXMESH": "ID3DXMesh", "LPD3DXBUFFER": "ID3DXBuffer",
              "LPD3DXFONT": "ID3DXFont", "LPD3DXCONSTANTTABLE": "ID3DXConstantTable",
              "LPDIRECTINPUTDEVICE8": "IDirectInputDevice8", "D3DCAPS9": "D3DCAPS9",
-             "LPD3DXEFFECT": "ID3DXEffect", "LPD3DXEFFECTPOOL": "ID3DXEffectPool"}
+             "LPD3DXEFFECT": "ID3DXEffect", "LPD3DXEFFECTPOOL": "ID3DXEffectPool",
+             "LPDIRECT3DTEXTURE9": "IDirect3DTexture9", "LPDIRECT3DCUBETEXTURE9": "IDirect3DCubeTexture9"}
     base = names.get(base, base)
     if base == "DWORD" and ptr:
         return "Any"

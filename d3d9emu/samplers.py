@@ -16,10 +16,9 @@ GAUSSIANQUAD, CONVOLUTIONMONO) are not in D3DCAPS9.TextureFilterCaps and are ref
 MIPMAPLODBIAS holds a float's bits (a Python float is accepted, as for the float render
 states).
 """
-import struct
-
 import numpy as np
 
+from ._args import float32_bits, null, to_dword
 from ._ffi import lib
 from .hresult import D3DError, invalid_call
 
@@ -63,15 +62,15 @@ def state_name(Type):
 
 
 def _as_dword(value, what):
-    if isinstance(value, bool):
-        return int(value)
-    if isinstance(value, float):
-        return struct.unpack("<I", struct.pack("<f", value))[0]
+    """A sampler state's DWORD, as SetRenderState converts its Value (d3d9emu/_args.py): a
+    float's bits rounded to float32 as C rounds (1e39 is +inf), negative ints wrapped."""
+    if isinstance(value, (float, np.floating)):
+        return float32_bits(value, what)
     try:
-        return int(value.__index__()) & 0xFFFFFFFF
-    except AttributeError:
+        return to_dword(value, what)
+    except TypeError:
         raise TypeError("%s must be a DWORD (an int, a D3DCOLOR or, for MIPMAPLODBIAS, a float), not %s"
-                        % (what, type(value).__name__)) from None
+                        % (what, "None" if value is None else type(value).__name__)) from None
 
 
 class SamplerBindings:
@@ -90,7 +89,7 @@ class SamplerBindings:
         self.serial = getattr(self, "serial", 0) + 1
 
     def _slot(self, Sampler, call):
-        k = slot(Sampler)
+        k = slot(to_dword(Sampler, "Sampler"))
         if k is None:
             raise invalid_call("%s: sampler %r is not 0..15, D3DDMAPSAMPLER or D3DVERTEXTEXTURESAMPLER0..3"
                                % (call, Sampler))
@@ -99,6 +98,7 @@ class SamplerBindings:
     def set_texture(self, Stage, texture):
         from .texture import IDirect3DBaseTexture9
         k = self._slot(Stage, "SetTexture")
+        texture = null(texture)             # 0 is NULL, as in C: it unbinds
         if texture is not None:
             if not isinstance(texture, IDirect3DBaseTexture9):
                 raise invalid_call("SetTexture needs a texture (IDirect3DTexture9, IDirect3DCubeTexture9) or None, "
@@ -118,9 +118,10 @@ class SamplerBindings:
 
     def set_state(self, Sampler, Type, Value):
         k = self._slot(Sampler, "SetSamplerState")
+        Type = to_dword(Type, "Type")
         if Type not in DEFAULTS:
             raise invalid_call("SetSamplerState: type %r is not a D3DSAMPLERSTATETYPE (1..13)" % (Type,))
-        if isinstance(Value, float) and Type != lib.D3DSAMP_MIPMAPLODBIAS:
+        if isinstance(Value, (float, np.floating)) and Type != lib.D3DSAMP_MIPMAPLODBIAS:
             raise TypeError("%s holds a DWORD, not a float (floats are for D3DSAMP_MIPMAPLODBIAS)"
                             % state_name(Type))
         v = _as_dword(Value, state_name(Type))
@@ -133,6 +134,7 @@ class SamplerBindings:
 
     def get_state(self, Sampler, Type):
         k = self._slot(Sampler, "GetSamplerState")
+        Type = to_dword(Type, "Type")
         if Type not in DEFAULTS:
             raise invalid_call("GetSamplerState: type %r is not a D3DSAMPLERSTATETYPE (1..13)" % (Type,))
         return int(self.states[k, Type])

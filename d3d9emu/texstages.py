@@ -13,10 +13,9 @@ and the COMPLEMENT / ALPHAREPLICATE modifiers; RESULTARG takes CURRENT or TEMP),
 TEXCOORDINDEX (set 0-7 with a D3DTSS_TCI_* generation mode), TEXTURETRANSFORMFLAGS
 (DISABLE, COUNT1-4, optionally PROJECTED).
 """
-import struct
-
 import numpy as np
 
+from ._args import float32_bits, to_dword
 from ._ffi import lib
 from .hresult import D3DError, invalid_call
 
@@ -76,23 +75,26 @@ class TextureStages:
         self.serial = getattr(self, "serial", 0) + 1
 
     def _where(self, Stage, Type, call):
-        if isinstance(Stage, bool) or not isinstance(Stage, (int, np.integer)) or not 0 <= Stage < STAGES:
+        # both as their C types (DWORD) first, d3d9emu/_args.py
+        Stage, Type = to_dword(Stage, "Stage"), to_dword(Type, "Type")
+        if not 0 <= Stage < STAGES:
             raise invalid_call("%s: stage %r is not 0..7 (D3DCAPS9.MaxTextureBlendStages is 8)" % (call, Stage))
         if Type not in _NAMES:
             raise invalid_call("%s: type %r is not a D3DTEXTURESTAGESTATETYPE" % (call, Type))
-        return int(Stage), int(Type)
+        return Stage, Type
 
     def set_state(self, Stage, Type, Value):
         s, t = self._where(Stage, Type, "SetTextureStageState")
-        if isinstance(Value, float):
+        if isinstance(Value, (float, np.floating)):
             if t not in _FLOATS:
                 raise TypeError("%s holds a DWORD, not a float" % name(t))
-            v = struct.unpack("<I", struct.pack("<f", Value))[0]
+            v = float32_bits(Value, name(t))     # rounded as C rounds: 1e39 is +inf
         else:
             try:
-                v = int(Value.__index__()) & 0xFFFFFFFF
-            except AttributeError:
-                raise TypeError("%s must be a DWORD, not %s" % (name(t), type(Value).__name__)) from None
+                v = to_dword(Value, name(t))
+            except TypeError:
+                raise TypeError("%s must be a DWORD, not %s" % (name(t), "None" if Value is None
+                                                                else type(Value).__name__)) from None
         if not _check_value(t, v):
             raise D3DError(R.D3DERR_INVALIDCALL, "SetTextureStageState(%d, %s, 0x%X): not a value of that state"
                            % (s, name(t), v))

@@ -18,12 +18,13 @@ texture's reference count (AddRef on it counts on the texture, as in D3D9).
 """
 import numpy as np
 
+from ._args import null, structure, to_dword, to_uint
 from ._ffi import ffi, lib
 from .hresult import D3DError, invalid_call
 from .resource import Unknown
 from .surface import IDirect3DSurface9, format_name
 from .texformats import FORMATS, box_down, decode, encode, full_chain, level_size
-from .types import D3DLOCKED_RECT, D3DSURFACE_DESC
+from .types import D3DLOCKED_RECT, D3DSURFACE_DESC, RECT
 
 D3D_OK = lib.D3D_OK
 MAX_SIZE = lib.D3D9EMU_MAX_TARGET_SIZE
@@ -95,6 +96,8 @@ class TextureLevel(IDirect3DSurface9):
 
     def LockRect(self, pRect=None, Flags=0):
         self._check_alive()
+        pRect = structure(pRect, RECT, "pRect", allow_null=True)
+        Flags = to_dword(Flags, "Flags")
         self._texture._check_lockable()
         if self._locked:
             raise invalid_call("LockRect of level %d of a texture that is already locked" % self._level)
@@ -116,7 +119,7 @@ class TextureLevel(IDirect3DSurface9):
             else:
                 bits = self._data[t:b, l * f.block_bytes:r * f.block_bytes]
         self._locked = True
-        self._lock_flags = int(Flags)
+        self._lock_flags = Flags
         return D3DLOCKED_RECT(self.pitch, bits)
 
     def UnlockRect(self):
@@ -148,9 +151,12 @@ class IDirect3DBaseTexture9(Unknown):
     _rtype = lib.D3DRTYPE_TEXTURE
     faces = 1
 
-    def _init(self, device, width, height, levels, usage, fmt, pool, what):
+    def _init(self, device, width, height, levels, usage, fmt, pool, what, size_names=("Width", "Height")):
+        # every argument as its C type first (d3d9emu/_args.py): a failing call creates nothing
+        width, height = to_uint(width, size_names[0]), to_uint(height, size_names[1])
+        levels = to_uint(levels, "Levels")
+        usage, fmt, pool = to_dword(usage, "Usage"), to_dword(fmt, "Format"), to_dword(pool, "Pool")
         Unknown.__init__(self)
-        usage, pool, fmt, levels = int(usage), int(pool), int(fmt), int(levels)
         if fmt not in FORMATS:
             raise D3DError(lib.D3DERR_NOTAVAILABLE, "%s: format %s is not a texture format d3d9emu supports "
                            "(A8R8G8B8, X8R8G8B8, A8B8G8R8, X8B8G8R8, R5G6B5, X1R5G5B5, A1R5G5B5, A4R4G4B4, "
@@ -209,7 +215,8 @@ class IDirect3DBaseTexture9(Unknown):
 
     def _level_of(self, Level, face=0):
         self._check_alive()
-        if not (isinstance(Level, int) and 0 <= Level < self._visible):
+        Level = to_uint(Level, "Level")
+        if not 0 <= Level < self._visible:
             raise invalid_call("level %r of a texture with %d level%s" % (Level, self._visible,
                                                                          "" if self._visible == 1 else "s"))
         return self._levels[face][Level]
@@ -243,7 +250,7 @@ class IDirect3DBaseTexture9(Unknown):
 
     def SetPriority(self, PriorityNew):
         self._check_alive()
-        old, self._priority = self._priority, int(PriorityNew)
+        old, self._priority = self._priority, to_dword(PriorityNew, "PriorityNew")
         return old
 
     def GetPriority(self):
@@ -261,10 +268,11 @@ class IDirect3DBaseTexture9(Unknown):
         """The most detailed level sampled (clamped to the chain); returns the old LOD. Only
         D3DPOOL_MANAGED textures have one: for others it is 0 and nothing changes (D3D9)."""
         self._check_alive()
+        LODNew = to_dword(LODNew, "LODNew")
         if self._pool != lib.D3DPOOL_MANAGED:
             return 0
         old = self._lod
-        self._lod = min(int(LODNew) & 0xFFFFFFFF, self._visible - 1)
+        self._lod = min(LODNew, self._visible - 1)
         return old
 
     def GetLOD(self):
@@ -273,11 +281,12 @@ class IDirect3DBaseTexture9(Unknown):
 
     def SetAutoGenFilterType(self, FilterType):
         self._check_alive()
+        FilterType = to_dword(FilterType, "FilterType")
         if FilterType not in _FILTERS:
             raise invalid_call("SetAutoGenFilterType: %r is not D3DTEXF_NONE, POINT or LINEAR" % (FilterType,))
         if FilterType == lib.D3DTEXF_NONE:
             raise invalid_call("SetAutoGenFilterType(D3DTEXF_NONE) is invalid")
-        self._filter = int(FilterType)
+        self._filter = FilterType
         return D3D_OK
 
     def GetAutoGenFilterType(self):
@@ -326,6 +335,7 @@ class IDirect3DTexture9(IDirect3DBaseTexture9):
 
     def AddDirtyRect(self, pDirtyRect=None):
         self._check_alive()
+        structure(pDirtyRect, RECT, "pDirtyRect", allow_null=True)
         self.serial += 1
         return D3D_OK
 
@@ -337,10 +347,12 @@ class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
     faces = 6
 
     def __init__(self, device, EdgeLength, Levels, Usage, Format, Pool):
-        self._init(device, EdgeLength, EdgeLength, Levels, Usage, Format, Pool, "CreateCubeTexture")
+        self._init(device, EdgeLength, EdgeLength, Levels, Usage, Format, Pool, "CreateCubeTexture",
+                   ("EdgeLength", "EdgeLength"))
 
     def _face(self, FaceType):
-        if not (isinstance(FaceType, int) and 0 <= FaceType < 6):
+        FaceType = to_uint(FaceType, "FaceType")
+        if not FaceType < 6:
             raise invalid_call("cube face %r is not a D3DCUBEMAP_FACES value (0..5)" % (FaceType,))
         return FaceType
 
@@ -363,6 +375,7 @@ class IDirect3DCubeTexture9(IDirect3DBaseTexture9):
     def AddDirtyRect(self, FaceType, pDirtyRect=None):
         self._check_alive()
         self._face(FaceType)
+        structure(pDirtyRect, RECT, "pDirtyRect", allow_null=True)
         self.serial += 1
         return D3D_OK
 
@@ -373,9 +386,12 @@ TEXTURE_TYPES = (IDirect3DTexture9, IDirect3DCubeTexture9)
 def update_texture(src, dst):
     """IDirect3DDevice9::UpdateTexture: copy a SYSTEMMEM texture's levels into a DEFAULT one
     of the same type and format (its first levels, matched from the top of each chain)."""
+    src, dst = null(src), null(dst)
     for t, what in ((src, "pSourceTexture"), (dst, "pDestinationTexture")):
+        if t is None:
+            raise invalid_call("UpdateTexture: %s is NULL" % what)
         if not isinstance(t, TEXTURE_TYPES):
-            raise invalid_call("UpdateTexture: %s must be a texture" % what)
+            raise invalid_call("UpdateTexture: %s must be a texture, not %s" % (what, type(t).__name__))
         t._check_alive()
     if type(src) is not type(dst):
         raise invalid_call("UpdateTexture: the two textures are of different types")

@@ -26,6 +26,7 @@ import os
 
 import numpy as np
 
+from .._args import null, structure, to_color, to_dword, to_uint
 from .._ffi import lib
 from ..hresult import D3DError, invalid_call
 from ..texformats import FORMATS, box_down, decode, encode, full_chain
@@ -77,7 +78,9 @@ class _Image:
 
 
 def _read_bytes(pSrcData, SrcDataSize=None, what="pSrcData"):
-    if pSrcData is None or (isinstance(pSrcData, int) and pSrcData == 0):
+    if SrcDataSize is not None:
+        SrcDataSize = to_uint(SrcDataSize, "SrcDataSize")
+    if null(pSrcData) is None:
         raise invalid_call("%s is NULL" % what)
     try:
         data = bytes(memoryview(pSrcData).cast("B"))
@@ -85,7 +88,7 @@ def _read_bytes(pSrcData, SrcDataSize=None, what="pSrcData"):
         raise TypeError("%s must be a buffer (bytes, bytearray, a numpy array), not %s"
                         % (what, type(pSrcData).__name__)) from None
     if SrcDataSize is not None:
-        n = int(SrcDataSize)
+        n = SrcDataSize
         if n <= 0 or n > len(data):
             raise invalid_call("SrcDataSize %d: the data holds %d bytes" % (n, len(data)))
         data = data[:n]
@@ -94,15 +97,28 @@ def _read_bytes(pSrcData, SrcDataSize=None, what="pSrcData"):
     return data
 
 
-def _read_file(pSrcFile):
-    if pSrcFile is None or (isinstance(pSrcFile, int) and pSrcFile == 0):
-        raise invalid_call("pSrcFile is NULL")
+def _path(pFile, name):
+    """A file-name argument as a str or bytes path: 0/None are NULL (INVALIDCALL), other
+    non-paths a TypeError naming the parameter."""
+    if null(pFile) is None:
+        raise invalid_call("%s is NULL" % name)
     try:
-        with open(os.fspath(pSrcFile), "rb") as f:
+        return os.fspath(pFile)
+    except TypeError:
+        raise TypeError("%s must be a path (str), not %s" % (name, type(pFile).__name__)) from None
+
+
+def _read_file(pSrcFile):
+    path = _path(pSrcFile, "pSrcFile")
+    try:
+        with open(path, "rb") as f:
             return f.read()
+    except ValueError as e:
+        # a NUL in the name: no such file, as the effect and shader file loaders say
+        raise _invalid_data("cannot read %r (%s)" % (path, e)) from None
     except OSError as e:
         # D3DX: a file it cannot open is D3DXERR_INVALIDDATA (Wine map_view_of_file)
-        raise _invalid_data("cannot read %r: %s" % (os.fspath(pSrcFile), e.strerror or e)) from None
+        raise _invalid_data("cannot read %r: %s" % (path, e.strerror or e)) from None
 
 
 def _parse(data, where):
@@ -181,9 +197,22 @@ def _supported(fmt):
                    % (fmt,))
 
 
-def _requirements(device, width, height, levels, usage, fmt, pool, what):
-    if device is None:
+def _device(device, what):
+    from ..device import IDirect3DDevice9
+    if null(device) is None:
         raise invalid_call("%s: pDevice is NULL" % what)
+    if not isinstance(device, IDirect3DDevice9):
+        raise TypeError("%s: pDevice must be an IDirect3DDevice9, not %s" % (what, type(device).__name__))
+    device._check_alive()
+    return device
+
+
+def _requirements(device, width, height, levels, usage, fmt, pool, what, names=("Width", "Height", "MipLevels")):
+    # every argument as its C type first (UINTs such as D3DX_DEFAULT wrap as (UINT)-1 does)
+    device = _device(device, what)
+    width, height = to_dword(width, names[0]), to_dword(height, names[1])
+    levels = to_dword(levels, names[2])
+    usage, fmt, pool = to_dword(usage, "Usage"), to_dword(fmt, "Format"), to_dword(pool, "Pool")
     if usage == DEFAULT:
         usage = 0
     if usage & (lib.D3DUSAGE_WRITEONLY | lib.D3DUSAGE_DONOTCLIP | lib.D3DUSAGE_POINTS | lib.D3DUSAGE_RTPATCHES |
@@ -216,9 +245,11 @@ def _requirements(device, width, height, levels, usage, fmt, pool, what):
 
 def D3DXCheckTextureRequirements(pDevice, pWidth, pHeight, pNumMipLevels, Usage, pFormat, Pool):
     """-> (width, height, levels, format) D3DXCreateTexture would use for the requested
-    values (D3DX's in/out parameters, returned)."""
-    w, h, levels, _, fmt = _requirements(pDevice, pWidth, pHeight, pNumMipLevels, Usage, pFormat, Pool,
-                                         "D3DXCheckTextureRequirements")
+    values (D3DX's in/out parameters, returned; None or 0 for one of them is a NULL pointer,
+    asked as 0 / D3DFMT_UNKNOWN)."""
+    vals = [0 if null(v) is None else v for v in (pWidth, pHeight, pNumMipLevels, pFormat)]
+    w, h, levels, _, fmt = _requirements(pDevice, vals[0], vals[1], vals[2], Usage, vals[3], Pool,
+                                         "D3DXCheckTextureRequirements", ("pWidth", "pHeight", "pNumMipLevels"))
     return w, h, levels, fmt
 
 
@@ -226,20 +257,21 @@ def D3DXCreateTexture(pDevice, Width, Height, MipLevels, Usage, Format, Pool):
     """-> IDirect3DTexture9 after D3DXCheckTextureRequirements' adjustments."""
     w, h, levels, usage, fmt = _requirements(pDevice, Width, Height, MipLevels, Usage, Format, Pool,
                                              "D3DXCreateTexture")
-    return pDevice.CreateTexture(w, h, levels, usage, fmt, Pool, None)
+    return pDevice.CreateTexture(w, h, levels, usage, fmt, to_dword(Pool, "Pool"), None)
 
 
 def D3DXCreateCubeTexture(pDevice, Size, MipLevels, Usage, Format, Pool):
+    Size = to_dword(Size, "Size")
     s, _, levels, usage, fmt = _requirements(pDevice, Size or 256, Size or 256, MipLevels, Usage, Format, Pool,
-                                             "D3DXCreateCubeTexture")
-    return pDevice.CreateCubeTexture(s, levels, usage, fmt, Pool, None)
+                                             "D3DXCreateCubeTexture", ("Size", "Size", "MipLevels"))
+    return pDevice.CreateCubeTexture(s, levels, usage, fmt, to_dword(Pool, "Pool"), None)
 
 
 # ---------------------------------------------------------------- filters
-def _filter_kind(Filter, what, default):
+def _filter_kind(Filter, what, default, name="Filter"):
+    Filter = to_dword(Filter, name)
     if Filter == DEFAULT:
         return default
-    Filter = int(Filter)
     kind = Filter & 0x7
     if kind not in _FILTER_KINDS or Filter & ~(0x7 | _FILTER_FLAGS | (lib.D3DX_SKIP_DDS_MIP_LEVELS_MASK <<
                                                                         lib.D3DX_SKIP_DDS_MIP_LEVELS_SHIFT)):
@@ -293,11 +325,11 @@ def _down(rgba, width, height, kind):
 
 
 def _apply_key(rgba, ColorKey):
-    if not ColorKey:
+    if not ColorKey:          # a D3DCOLOR already (_create_from)
         return rgba
     q = np.floor(np.clip(rgba, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint32)
     argb = (q[..., 3] << 24) | (q[..., 0] << 16) | (q[..., 1] << 8) | q[..., 2]
-    hit = argb == (int(ColorKey) & 0xFFFFFFFF)
+    hit = argb == ColorKey
     out = rgba.copy()
     out[hit] = 0.0
     return out
@@ -312,8 +344,9 @@ def _store(level, rgba):
 def _fill_levels(tex, image, Filter, MipFilter, ColorKey, what):
     """Load an image's levels into a texture, then filter the rest of the chain."""
     kind = _filter_kind(Filter, what, lib.D3DX_FILTER_TRIANGLE)
+    MipFilter = to_dword(MipFilter, "MipFilter")
     mip_kind = _filter_kind(MipFilter & ~(lib.D3DX_SKIP_DDS_MIP_LEVELS_MASK << lib.D3DX_SKIP_DDS_MIP_LEVELS_SHIFT)
-                            if MipFilter != DEFAULT else DEFAULT, what, lib.D3DX_FILTER_BOX)
+                            if MipFilter != DEFAULT else DEFAULT, what, lib.D3DX_FILTER_BOX, "MipFilter")
     loaded = max(1, min(image.levels, tex._visible))
     for face in range(tex.faces):
         for lv in range(loaded):
@@ -338,15 +371,35 @@ def _filter_chain(tex, src_level, kind):
             _store(lv, _down(above.to_float(), lv.width, lv.height, kind))
 
 
+def _creation_args(device, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo,
+                   cube, what):
+    """Every argument of a D3DXCreate*TextureFromFile*Ex call as its C type, checked before the
+    file is read (d3d9emu/_args.py)."""
+    device = _device(device, what)
+    names = ("Size", "Size") if cube else ("Width", "Height")
+    Width, Height = to_dword(Width, names[0]), to_dword(Height, names[1])
+    MipLevels, Usage = to_dword(MipLevels, "MipLevels"), to_dword(Usage, "Usage")
+    Format, Pool = to_dword(Format, "Format"), to_dword(Pool, "Pool")
+    Filter, MipFilter = to_dword(Filter, "Filter"), to_dword(MipFilter, "MipFilter")
+    ColorKey = to_color(ColorKey, "ColorKey")
+    pSrcInfo = structure(pSrcInfo, D3DXIMAGE_INFO, "pSrcInfo", allow_null=True)
+    # check the filters before anything is created
+    _filter_kind(Filter, what, 0)
+    _filter_kind(MipFilter & ~(lib.D3DX_SKIP_DDS_MIP_LEVELS_MASK << lib.D3DX_SKIP_DDS_MIP_LEVELS_SHIFT)
+                 if MipFilter != DEFAULT else DEFAULT, what, 0, "MipFilter")
+    return device, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo
+
+
 def _create_from(device, image, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey,
                  pSrcInfo, cube, what):
-    if device is None:
-        raise invalid_call("%s: pDevice is NULL" % what)
+    (device, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey,
+     pSrcInfo) = _creation_args(device, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey,
+                                pSrcInfo, cube, what)
     if cube and image.rtype != lib.D3DRTYPE_CUBETEXTURE:
         raise D3DError(lib.E_FAIL, "%s: the file holds no cube map (only DDS cube maps can be loaded)" % what)
     if not cube and image.rtype == lib.D3DRTYPE_CUBETEXTURE:
         image.faces = image.faces[:1]        # a 2D texture from a cube map DDS takes its first face
-    skip = 0 if MipFilter == DEFAULT else (int(MipFilter) >> lib.D3DX_SKIP_DDS_MIP_LEVELS_SHIFT) & \
+    skip = 0 if MipFilter == DEFAULT else (MipFilter >> lib.D3DX_SKIP_DDS_MIP_LEVELS_SHIFT) & \
         lib.D3DX_SKIP_DDS_MIP_LEVELS_MASK
     if skip and image.raw:
         # D3DX_SKIP_DDS_MIP_LEVELS: load from the file's level `skip` on
@@ -376,7 +429,7 @@ def _create_from(device, image, Width, Height, MipLevels, Usage, Format, Pool, F
     else:
         tex = IDirect3DTexture9(device, w, h, levels, usage, fmt, Pool)
     _fill_levels(tex, image, Filter, MipFilter, ColorKey, what)
-    if isinstance(pSrcInfo, D3DXIMAGE_INFO):
+    if pSrcInfo is not None:
         info = image.info()
         for name, _ in D3DXIMAGE_INFO._fields_:
             setattr(pSrcInfo, name, getattr(info, name))
@@ -395,6 +448,8 @@ def D3DXCreateTextureFromFileEx(pDevice, pSrcFile, Width, Height, MipLevels, Usa
                                 MipFilter, ColorKey, pSrcInfo=None, pPalette=None):
     """-> IDirect3DTexture9. pSrcInfo, when a D3DXIMAGE_INFO, is filled with the file's
     description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
+    _creation_args(pDevice, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo,
+                   False, "D3DXCreateTextureFromFileEx")
     data = _read_file(pSrcFile)
     return _create_from(pDevice, _parse(data, repr(os.fspath(pSrcFile))), Width, Height, MipLevels, Usage, Format,
                         Pool, Filter, MipFilter, ColorKey, pSrcInfo, False, "D3DXCreateTextureFromFileEx")
@@ -407,6 +462,8 @@ def D3DXCreateTextureFromFileInMemory(pDevice, pSrcData, SrcDataSize):
 
 def D3DXCreateTextureFromFileInMemoryEx(pDevice, pSrcData, SrcDataSize, Width, Height, MipLevels, Usage, Format,
                                         Pool, Filter, MipFilter, ColorKey, pSrcInfo=None, pPalette=None):
+    _creation_args(pDevice, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo,
+                   False, "D3DXCreateTextureFromFileInMemoryEx")
     data = _read_bytes(pSrcData, SrcDataSize)
     return _create_from(pDevice, _parse(data, "the data"), Width, Height, MipLevels, Usage, Format, Pool, Filter,
                         MipFilter, ColorKey, pSrcInfo, False, "D3DXCreateTextureFromFileInMemoryEx")
@@ -420,6 +477,8 @@ def D3DXCreateCubeTextureFromFile(pDevice, pSrcFile):
 
 def D3DXCreateCubeTextureFromFileEx(pDevice, pSrcFile, Size, MipLevels, Usage, Format, Pool, Filter, MipFilter,
                                     ColorKey, pSrcInfo=None, pPalette=None):
+    _creation_args(pDevice, Size, Size, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo,
+                   True, "D3DXCreateCubeTextureFromFileEx")
     data = _read_file(pSrcFile)
     return _create_from(pDevice, _parse(data, repr(os.fspath(pSrcFile))), Size, Size, MipLevels, Usage, Format,
                         Pool, Filter, MipFilter, ColorKey, pSrcInfo, True, "D3DXCreateCubeTextureFromFileEx")
@@ -438,8 +497,9 @@ def D3DXFilterTexture(pBaseTexture, pPalette, SrcLevel, Filter):
     if not isinstance(pBaseTexture, TEXTURE_TYPES):
         raise invalid_call("D3DXFilterTexture needs a texture")
     pBaseTexture._check_alive()
+    SrcLevel = to_dword(SrcLevel, "SrcLevel")
     kind = _filter_kind(Filter, "D3DXFilterTexture", lib.D3DX_FILTER_BOX)
-    src = 0 if SrcLevel == DEFAULT else int(SrcLevel)
+    src = 0 if SrcLevel == DEFAULT else SrcLevel
     if not 0 <= src < pBaseTexture._visible:
         raise invalid_call("D3DXFilterTexture: SrcLevel %d of a texture with %d levels" % (src, pBaseTexture._visible))
     _filter_chain(pBaseTexture, src, kind)
@@ -482,17 +542,22 @@ def D3DXSaveTextureToFile(pDestFile, DestFormat, pSrcTexture, pSrcPalette=None):
     formats (PNG, BMP, JPG, TGA, PPM) save level 0 (a cube map's first face) as
     D3DXSaveSurfaceToFile does."""
     from .image import D3DXSaveSurfaceToFile
+    path = _path(pDestFile, "pDestFile")
+    DestFormat = to_uint(DestFormat, "DestFormat")
     if not isinstance(pSrcTexture, TEXTURE_TYPES):
         raise invalid_call("D3DXSaveTextureToFile needs a texture")
     pSrcTexture._check_alive()
+    if "\0" in (path if isinstance(path, str) else path.decode("latin-1")):
+        # a NUL in the name names no file D3DX could create
+        raise invalid_call("D3DXSaveTextureToFile: pDestFile %r holds a NUL character" % (path,))
     if DestFormat == lib.D3DXIFF_DDS:
         faces = [[bytes(np.ascontiguousarray(lv.raw())) for lv in chain[:pSrcTexture._visible]]
                  for chain in pSrcTexture._levels]
         data = dds.write(pSrcTexture._width, pSrcTexture._height, pSrcTexture._format, faces)
-        with open(os.fspath(pDestFile), "wb") as f:
+        with open(path, "wb") as f:
             f.write(data)
         return D3D_OK
-    return D3DXSaveSurfaceToFile(pDestFile, DestFormat, pSrcTexture._levels[0][0], None, None)
+    return D3DXSaveSurfaceToFile(path, DestFormat, pSrcTexture._levels[0][0], None, None)
 
 
 __all__ = ["D3DXCreateTextureFromFile", "D3DXCreateTextureFromFileEx", "D3DXCreateTextureFromFileInMemory",

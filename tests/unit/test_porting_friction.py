@@ -66,6 +66,25 @@ def test_zero_is_null_for_every_pointer_parameter(tmp_path):
     r = RECT()
     r.right, r.bottom = 16, 16
     font.DrawText(0, "x", -1, r, 0, 0xFFFFFFFF)
+    # the texture API: 0 unbinds, locks the whole level, dirties the whole texture, is no palette
+    tex = dev.CreateTexture(8, 8, 0, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, 0)
+    dev.SetTexture(0, tex)
+    dev.SetTexture(0, 0)
+    assert dev.GetTexture(0) is None
+    lr = tex.LockRect(0, 0, 0)
+    assert lr.pBits.shape[0] == 8
+    tex.UnlockRect(0)
+    assert tex.AddDirtyRect(0) == D3D_OK
+    cube = dev.CreateCubeTexture(4, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED, 0)
+    assert cube.LockRect(D3DCUBEMAP_FACE_POSITIVE_X, 0, 0, 0).pBits.shape[0] == 4
+    cube.UnlockRect(D3DCUBEMAP_FACE_POSITIVE_X, 0)
+    assert cube.AddDirtyRect(D3DCUBEMAP_FACE_NEGATIVE_Z, 0) == D3D_OK
+    assert D3DXFilterTexture(tex, 0, 0, D3DX_DEFAULT) == D3D_OK
+    loaded = D3DXCreateTextureFromFileEx(dev, str(tmp_path / "f.png"), D3DX_DEFAULT, D3DX_DEFAULT, 1, 0,
+                                         D3DFMT_UNKNOWN, D3DPOOL_MANAGED, D3DX_DEFAULT, D3DX_DEFAULT, 0, 0, 0)
+    assert loaded.GetLevelDesc(0).Width == 16
+    assert D3DXCheckTextureRequirements(dev, 0, 0, 0, 0, 0, D3DPOOL_MANAGED)[:2] == (1, 1)
+    assert D3DXSaveTextureToFile(str(tmp_path / "t.dds"), D3DXIFF_DDS, tex, 0) == D3D_OK
     # where D3D9 refuses NULL, 0 is refused the same way, naming the parameter
     for call, words in ((lambda: dev.SetRenderTarget(0, 0), "cannot be NULL"),
                         (lambda: dev.SetMaterial(0), "pMaterial is NULL"),
@@ -80,7 +99,14 @@ def test_zero_is_null_for_every_pointer_parameter(tmp_path):
                         (lambda: D3DXCreateFontIndirect(dev, 0), "D3DXFONT_DESC"),
                         (lambda: D3DXSaveSurfaceToFile(str(tmp_path / "n.png"), D3DXIFF_PNG, 0, 0, 0),
                          "needs an IDirect3DSurface9"),
-                        (lambda: D3DXComputeNormals(0, 0), "needs an ID3DXMesh")):
+                        (lambda: D3DXComputeNormals(0, 0), "needs an ID3DXMesh"),
+                        (lambda: dev.UpdateTexture(0, tex), "pSourceTexture is NULL"),
+                        (lambda: D3DXCreateTexture(0, 8, 8, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "pDevice is NULL"),
+                        (lambda: D3DXCreateTextureFromFile(dev, 0), "pSrcFile is NULL"),
+                        (lambda: D3DXCreateTextureFromFileInMemory(dev, 0, 10), "pSrcData is NULL"),
+                        (lambda: D3DXFilterTexture(0, 0, 0, D3DX_DEFAULT), "needs a texture"),
+                        (lambda: D3DXSaveTextureToFile(str(tmp_path / "n.dds"), D3DXIFF_DDS, 0, 0), "needs a texture"),
+                        (lambda: D3DXSaveTextureToFile(0, D3DXIFF_DDS, tex, 0), "pDestFile is NULL")):
         with pytest.raises(D3DError, match=words) as e:
             call()
         assert e.value.hr == D3DERR_INVALIDCALL
@@ -111,6 +137,78 @@ def test_input_checks_name_the_parameter(device):
         D3DXMatrixRotationY(D3DXMATRIX(), "b")
     with pytest.raises(TypeError, match="pRects must hold D3DRECTs"):
         device.Clear(1, [0], D3DCLEAR_TARGET, 0, 1.0, 0)
+
+
+def test_texture_entry_points_convert_their_arguments_first(device, tmp_path):
+    """What the fuzzer found after the texture API's merge: every argument of the texture calls
+    is converted as its C type before any arithmetic (d3d9emu/_args.py)."""
+    ib = device.CreateIndexBuffer(6, 0, D3DFMT_INDEX16, D3DPOOL_MANAGED, None)
+    for call, words in (
+            (lambda: device.CreateTexture("1.5", 8, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "Width must be an integer"),
+            (lambda: device.CreateTexture(8, 1.5, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "Height must be an integer"),
+            (lambda: device.CreateTexture(8, 8, 1, 0.5, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "Usage must be an integer"),
+            (lambda: device.CreateTexture(8, 8, 1, 0, D3DFMT_A8R8G8B8, ib),
+             "Pool must be an integer, not IDirect3DIndexBuffer9"),
+            (lambda: device.CreateCubeTexture(None, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "EdgeLength must be"),
+            (lambda: device.SetTextureStageState([0], D3DTSS_COLOROP, D3DTOP_MODULATE), "Stage must be an integer"),
+            (lambda: device.SetTextureStageState(0, [1], D3DTOP_MODULATE), "Type must be an integer"),
+            (lambda: device.SetSamplerState(0, [1], 0), "Type must be an integer"),
+            (lambda: device.SetSamplerState(0.0, D3DSAMP_MAGFILTER, 0), "Sampler must be an integer"),
+            (lambda: device.SetTexture("0", None), "Sampler must be an integer"),
+            (lambda: D3DXCreateTexture(device, 8, 8, 1, 0, D3DXMATRIX(), D3DPOOL_MANAGED), "Format must be an integer"),
+            (lambda: D3DXCreateTexture(device, D3DXPLANE(), 8, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "Width must be"),
+            (lambda: D3DXCreateTexture(device, 8, 8, 1, 1.0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED), "Usage must be"),
+            (lambda: D3DXCheckTextureRequirements(device, 8, 8, "1", 0, 0, D3DPOOL_MANAGED), "pNumMipLevels must be"),
+            (lambda: D3DXCreateTextureFromFile(device, 3.5), "pSrcFile must be a path"),
+            (lambda: D3DXCreateTextureFromFileInMemory(device, b"xx", 1.0), "SrcDataSize must be an integer")):
+        with pytest.raises(TypeError, match=words):
+            call()
+    tex = device.CreateTexture(np.uint16(8), np.int64(8), np.uint8(0), 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED)
+    assert tex.GetLevelCount() == 4
+    for call, words in ((lambda: tex.GetLevelDesc(1.0), "Level must be an integer"),
+                        (lambda: tex.LockRect(0, [0, 0, 1, 1]), "pRect must be a RECT"),
+                        (lambda: tex.SetAutoGenFilterType([2]), "FilterType must be"),
+                        (lambda: D3DXFilterTexture(tex, None, "0", D3DX_DEFAULT), "SrcLevel must be"),
+                        (lambda: D3DXCreateTextureFromFileInMemoryEx(device, b"xx", 2, 8, 8, 1, 0, D3DFMT_A8R8G8B8,
+                                                                     D3DPOOL_MANAGED, D3DX_DEFAULT, D3DX_DEFAULT, 0.5),
+                         "ColorKey must be a D3DCOLOR"),
+                        (lambda: D3DXCreateTextureFromFileInMemoryEx(device, b"xx", 2, 8, 8, 1, 0, D3DFMT_A8R8G8B8,
+                                                                     D3DPOOL_MANAGED, D3DX_DEFAULT, D3DX_DEFAULT, 0,
+                                                                     [1]), "pSrcInfo must be a D3DXIMAGE_INFO")):
+        with pytest.raises(TypeError, match=words):
+            call()
+    # numpy integers are integers; a value out of the C type's range is INVALIDCALL
+    assert tex.GetLevelDesc(np.uint8(1)).Width == 4
+    tex.LockRect(np.int32(2), None, 0)
+    tex.UnlockRect(np.int32(2))
+    for call in (lambda: device.CreateTexture(2 ** 32, 8, 1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED),
+                 lambda: device.CreateTexture(8, 8, -1, 0, D3DFMT_A8R8G8B8, D3DPOOL_MANAGED),
+                 lambda: device.SetSamplerState(0, D3DSAMP_BORDERCOLOR, 2 ** 32),
+                 lambda: device.SetTextureStageState(0, D3DTSS_CONSTANT, 2 ** 32),
+                 lambda: device.SetTexture(2 ** 32, None),
+                 lambda: tex.GetLevelDesc(-1),
+                 lambda: D3DXCreateTexture(device, 8, 8, 1, 0, D3DFMT_A8R8G8B8, 2 ** 40)):
+        with pytest.raises(D3DError) as e:
+            call()
+        assert e.value.hr == D3DERR_INVALIDCALL
+    # a float beyond FLT_MAX rounds to +inf as C's conversion does (it overflowed struct.pack)
+    device.SetTextureStageState(0, D3DTSS_BUMPENVMAT00, 1e39)
+    assert device.GetTextureStageState(0, D3DTSS_BUMPENVMAT00) == 0x7F800000
+    device.SetSamplerState(0, D3DSAMP_MIPMAPLODBIAS, np.float32(-0.5))
+    assert device.GetSamplerState(0, D3DSAMP_MIPMAPLODBIAS) == 0xBF000000
+    # a file name with a NUL names no file: D3DXERR_INVALIDDATA, as the effect loader says
+    for call in (lambda: D3DXCreateTextureFromFile(device, "a\0b.png"),
+                 lambda: D3DXCreateCubeTextureFromFile(device, "a\0b.dds"),
+                 lambda: D3DXGetImageInfoFromFile("a\0b.png")):
+        with pytest.raises(D3DError) as e:
+            call()
+        assert e.value.hr == D3DXERR_INVALIDDATA
+    with pytest.raises(D3DError) as e:
+        D3DXCreateEffectFromFile(device, "a\0b.fx", None, None, 0, None)
+    assert e.value.hr == D3DXERR_INVALIDDATA
+    with pytest.raises(D3DError) as e:
+        D3DXSaveTextureToFile(str(tmp_path / "a\0b.dds"), D3DXIFF_DDS, tex, None)
+    assert e.value.hr == D3DERR_INVALIDCALL
 
 
 # ------------------------------------------------------------- captures as the screen shows them
