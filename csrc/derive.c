@@ -23,10 +23,43 @@ static void mat_to_d(double out[4][4], const D3DMATRIX *m)
         for (int j = 0; j < 4; j++) out[i][j] = m->m[i][j];
 }
 
-/* Inverse transpose of the upper 3x3 of m, for normals; identity when m is singular
- * (DXVK's fixed-function normal matrix does the same, docs/behaviour.md §1.3). */
+/* 3x3 minor of m without row r and column c. */
+static double minor3(const double m[4][4], int r, int c)
+{
+    int rs[3], cs[3];
+    for (int i = 0, k = 0; i < 4; i++) if (i != r) rs[k++] = i;
+    for (int j = 0, k = 0; j < 4; j++) if (j != c) cs[k++] = j;
+    const double (*a)[4] = m;
+    return a[rs[0]][cs[0]] * (a[rs[1]][cs[1]] * a[rs[2]][cs[2]] - a[rs[1]][cs[2]] * a[rs[2]][cs[1]])
+         - a[rs[0]][cs[1]] * (a[rs[1]][cs[0]] * a[rs[2]][cs[2]] - a[rs[1]][cs[2]] * a[rs[2]][cs[0]])
+         + a[rs[0]][cs[2]] * (a[rs[1]][cs[0]] * a[rs[2]][cs[1]] - a[rs[1]][cs[1]] * a[rs[2]][cs[0]]);
+}
+
+/* Upper 3x3 of the 4x4 inverse transpose: the cofactors C[i][j] (i, j < 3) over det(m), which is
+ * expanded along row 3. Singular: identity, as the affine case. */
+static void normal_matrix_4x4(float out[3][3], const double m[4][4])
+{
+    double det = 0.0;
+    for (int j = 0; j < 4; j++) det += ((3 + j) % 2 ? -1.0 : 1.0) * m[3][j] * minor3(m, 3, j);
+    if (det == 0.0 || !isfinite(det)) {
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) out[i][j] = (i == j) ? 1.0f : 0.0f;
+        return;
+    }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) out[i][j] = (float)(((i + j) % 2 ? -1.0 : 1.0) * minor3(m, i, j) / det);
+}
+
+/* Inverse transpose of m for normals, its upper 3x3. Affine m (last column (0, 0, 0, 1)): the
+ * 3x3 cofactors over their determinant; identity when that is singular (as DXVK). Otherwise the
+ * full 4x4 inverse, whose upper 3x3 can send normals to zero: Wine visual.c lighting_test, "Lit
+ * quad with non-affine matrix", is black on Windows with a light on (docs/behaviour.md §1.3). */
 static void normal_matrix(float out[3][3], const double m[4][4])
 {
+    if (m[0][3] != 0.0 || m[1][3] != 0.0 || m[2][3] != 0.0 || m[3][3] != 1.0) {
+        normal_matrix_4x4(out, m);
+        return;
+    }
     double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
     double c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
     double c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
@@ -73,7 +106,11 @@ static void derive_viewport(struct draw_state *d, const struct d3d9emu_state *s)
     d->vw = vp->Width;
     d->vh = vp->Height;
     d->minz = vp->MinZ;
-    d->maxz = vp->MaxZ;
+    /* MaxZ <= MinZ draws as MaxZ = MinZ + 0.001 (DXVK's SetViewport; docs/behaviour.md §1.5) */
+    d->maxz = vp->MaxZ > vp->MinZ ? vp->MaxZ : vp->MinZ + 0.001f;
+    /* pre-transformed z outside [0, 1] is not clipped without a depth test: ZENABLE FALSE or
+     * no depth surface (Wine visual.c zenable_test, docs/behaviour.md §6.5) */
+    d->pt_zclip = s->rs[D3DRS_ZENABLE] != D3DZB_FALSE && s->target.depth != NULL;
     /* Guard band: screen coordinates within +-D3D9EMU_GUARD_BAND pixels, in NDC. */
     double gb = D3D9EMU_GUARD_BAND;
     d->gb_xlo = (-gb - d->vx) * 2.0 / d->vw - 1.0;

@@ -174,6 +174,7 @@ struct draw_state {
     float normal_matrix[3][3];
     double vx, vy, vw, vh;       /* viewport */
     float minz, maxz;
+    int pt_zclip;                /* pre-transformed z is clipped to [0, 1] (derive_viewport) */
     double gb_xlo, gb_xhi, gb_ylo, gb_yhi;   /* guard band in NDC */
     int rx0, ry0, rx1, ry1;      /* raster rectangle, half-open */
     int nv;                      /* varyings per vertex */

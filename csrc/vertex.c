@@ -132,8 +132,8 @@ void process_vertices(struct raster *r, struct scratch *vs, const struct d3d9emu
             /* the clip planes tested on the screen values directly (exact, no divisions) */
             uint32_t code = 0;
             if (!(rhw > 0.0)) code |= CLIP_W;
-            if (q[2] < 0.0f) code |= CLIP_NEAR;
-            if (q[2] > 1.0f) code |= CLIP_FAR;
+            if (d->pt_zclip && q[2] < 0.0f) code |= CLIP_NEAR;
+            if (d->pt_zclip && q[2] > 1.0f) code |= CLIP_FAR;
             if (q[0] < -gb) code |= CLIP_LEFT;
             if (q[0] > gb) code |= CLIP_RIGHT;
             if (q[1] > gb) code |= CLIP_BOTTOM;

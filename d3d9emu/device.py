@@ -34,6 +34,7 @@ from .vertexdecl import IDirect3DVertexDeclaration9, elements_from_fvf
 D3D_OK = lib.D3D_OK
 _U32 = 0xFFFFFFFF
 _MAX_STRIDE = lib.D3D9EMU_MAX_STREAM_STRIDE
+_MAX_VIEWPORT = 1 << 24  # X + Width, Y + Height (docs/behaviour.md §1.5)
 _ENABLED_LIGHT = 128      # GetLightEnable reports 128, not TRUE (DXVK "weird quirk", docs/behaviour.md §3.7)
 HEADLESS_WIDTH, HEADLESS_HEIGHT = 640, 480
 
@@ -380,7 +381,9 @@ class IDirect3DDevice9(Unknown):
         """Rectangles (x1, y1, x2, y2) a Clear touches: each D3DRECT, intersected with the
         viewport and (SCISSORTESTENABLE) the scissor rectangle (docs/behaviour.md §7.4)."""
         vp = self._state.viewport
-        x0, y0, x1, y1 = vp.X, vp.Y, vp.X + vp.Width, vp.Y + vp.Height
+        rt = self._render_target       # a viewport may be larger than the target (§1.5)
+        x0, y0 = vp.X, vp.Y
+        x1, y1 = min(vp.X + vp.Width, rt.width), min(vp.Y + vp.Height, rt.height)
         if self._rs[lib.D3DRS_SCISSORTESTENABLE]:
             sc = self._state.scissor
             x0, y0, x1, y1 = max(x0, sc.left), max(y0, sc.top), min(x1, sc.right), min(y1, sc.bottom)
@@ -625,12 +628,14 @@ class IDirect3DDevice9(Unknown):
         vp = pViewport
         if not isinstance(vp, D3DVIEWPORT9):
             raise invalid_call("pViewport must be a D3DVIEWPORT9")
-        rt = self._render_target
         if vp.Width == 0 or vp.Height == 0:
             raise invalid_call("viewport of %dx%d: Width and Height must be positive" % (vp.Width, vp.Height))
-        if vp.X + vp.Width > rt.width or vp.Y + vp.Height > rt.height:
-            raise invalid_call("viewport (%d, %d, %d, %d) does not fit the %dx%d render target"
-                               % (vp.X, vp.Y, vp.Width, vp.Height, rt.width, rt.height))
+        # Larger than the target is accepted and drawn clipped to it, as on Windows (Wine
+        # visual.c test_viewport: 8192x8192 on 640x480; D3D8 refused them). The bound keeps the
+        # rasterizer's int arithmetic exact.
+        if vp.X + vp.Width > _MAX_VIEWPORT or vp.Y + vp.Height > _MAX_VIEWPORT:
+            raise invalid_call("viewport (%d, %d, %d, %d) reaches past %d pixels, d3d9emu's limit"
+                               % (vp.X, vp.Y, vp.Width, vp.Height, _MAX_VIEWPORT))
         ffi.memmove(ffi.addressof(self._state, "viewport"), vp, ctypes.sizeof(vp))
         return D3D_OK
 

@@ -204,10 +204,7 @@ class ViewportGroup(_SingleGroup):
         return device.GetViewport()
 
     def check(self, device, key, vp):
-        rt = device._render_target
-        if vp.X + vp.Width > rt.width or vp.Y + vp.Height > rt.height:
-            raise invalid_call("Apply: the state block's viewport (%d, %d, %d, %d) does not fit the %dx%d "
-                               "render target" % (vp.X, vp.Y, vp.Width, vp.Height, rt.width, rt.height))
+        pass    # any viewport SetViewport took applies, larger than the target too (§1.5)
 
     def apply(self, device, key, value):
         _setter(device, "SetViewport")(D3DVIEWPORT9.from_buffer_copy(value))

@@ -71,7 +71,15 @@ def normal_matrix(wv):
     """Inverse transpose of the upper 3x3 of World x View: normals to camera space (docs/behaviour.md §1.3).
 
     Written with cofactors, inverse-transpose = cofactor matrix / determinant. A singular
-    matrix (determinant exactly 0, or not finite) gives the identity, as DXVK does."""
+    matrix (determinant exactly 0, or not finite) gives the identity, as DXVK does. A
+    non-affine World x View (last column not (0, 0, 0, 1)) takes the upper 3x3 of the full
+    4x4 inverse transpose, which can send normals to zero (Wine visual.c lighting_test: "Lit
+    quad with non-affine matrix" is black on Windows)."""
+    if wv[0, 3] != 0.0 or wv[1, 3] != 0.0 or wv[2, 3] != 0.0 or wv[3, 3] != 1.0:
+        det = np.linalg.det(wv)
+        if det == 0.0 or not np.isfinite(det):
+            return np.eye(3)
+        return np.linalg.inv(wv).T[:3, :3].copy()
     m = wv[:3, :3]
     cof = np.empty((3, 3), np.float64)
     for i in range(3):
@@ -108,6 +116,12 @@ class DrawState:
         self.vx, self.vy = float(vp.X), float(vp.Y)
         self.vw, self.vh = float(vp.Width), float(vp.Height)
         self.minz, self.maxz = float(vp.MinZ), float(vp.MaxZ)     # float32 values
+        if not self.maxz > self.minz:
+            # MaxZ <= MinZ draws as MaxZ = MinZ + 0.001, in float32 (DXVK SetViewport; §1.5)
+            self.maxz = float(np.float32(vp.MinZ) + np.float32(0.001))
+        # pre-transformed z outside [0, 1] is clipped only with a depth test (Wine visual.c
+        # zenable_test: ZENABLE FALSE, or no depth surface, draws it; docs/behaviour.md §6.5)
+        self.pt_zclip = rs[lib.D3DRS_ZENABLE] != lib.D3DZB_FALSE and device._depth is not None
         gb = GUARD_BAND
         self.gb_xlo = (-gb - self.vx) * 2.0 / self.vw - 1.0
         self.gb_xhi = (gb - self.vx) * 2.0 / self.vw - 1.0

@@ -50,14 +50,15 @@ def project(state, clip):
     return sx, sy, sz, rhw
 
 
-def pretransformed_codes(q, rhw, cw):
+def pretransformed_codes(q, rhw, cw, zclip=True):
     """Clip codes of pre-transformed vertices, tested on their own screen values (exact, no
     division): outside w > 0 when rhw <= 0, near when z < 0, far when z > 1, and the guard
-    band when x or y is beyond +-16384 pixels. The bits are those of clip.clip_codes."""
+    band when x or y is beyond +-16384 pixels (near and far only when ``zclip``, DrawState.pt_zclip).
+    The bits are those of clip.clip_codes."""
     x, y, z = q[:, 0], q[:, 1], q[:, 2]
     gb = GUARD_BAND
     code = np.zeros(len(q), np.int64)
-    for bit, outside in enumerate([~(rhw > 0.0), z < 0.0, z > 1.0, x < -gb, x > gb, y > gb, y < -gb]):
+    for bit, outside in enumerate([~(rhw > 0.0), (z < 0.0) & zclip, (z > 1.0) & zclip, x < -gb, x > gb, y > gb, y < -gb]):
         code |= np.where(outside, 1 << bit, 0)
     finite = np.isfinite(q).all(axis=1) & np.isfinite(cw)
     return np.where(finite, code, INVALID)
@@ -161,7 +162,7 @@ def process(state, inputs):
                              (1.0 - (y - state.vy) * (2.0 / state.vh)) * cw,
                              z * cw,
                              cw], axis=1)
-            code = pretransformed_codes(q, rhw, cw)
+            code = pretransformed_codes(q, rhw, cw, state.pt_zclip)
             sz = np.float32(state.minz + z * (state.maxz - state.minz)).astype(np.float64)
             screen = (x, y, sz, np.float32(rhw).astype(np.float64))
         else:

@@ -497,12 +497,15 @@ def test_apply_with_a_released_buffer_changes_nothing():
 
 
 def test_apply_of_a_viewport_larger_than_the_target():
+    """Viewports larger than the target are valid in D3D9 (Wine visual.c test_viewport), so a
+    block captured on a larger target applies its viewport to a smaller one."""
     dev = make_device(64, 64)
     sb = dev.CreateStateBlock(D3DSBT_ALL)
     dev.SetRenderTarget(0, dev.CreateRenderTarget(32, 32, D3DFMT_A8R8G8B8))
-    with pytest.raises(D3DError) as e:
-        sb.Apply()
-    assert e.value.hr == D3DERR_INVALIDCALL and "viewport" in str(e.value)
+    assert dev.GetViewport().Width == 32
+    sb.Apply()
+    vp = dev.GetViewport()
+    assert (vp.Width, vp.Height) == (64, 64)
 
 
 @pytest.mark.parametrize("devtype", DEVTYPES, ids=["hal", "ref"])
