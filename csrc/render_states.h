@@ -8,12 +8,14 @@
  *            USED       the pipeline honours it;
  *            NO_EFFECT  it cannot change a frame on a device with d3d9emu's caps (no multisample
  *                       targets, one render target, no N-patches or adaptive tessellation,
- *                       clipping always on - which D3D9 allows with CLIPPING FALSE - and the
- *                       debug monitor token);
+ *                       clipping always on - which D3D9 allows with CLIPPING FALSE - the
+ *                       debug monitor token, and dithering, which d3d9emu never does on its
+ *                       8-bit-per-channel targets, as DXVK ignores it);
  *            IGNORED    stored and read back, but not emulated: a frame that relies on it differs
  *                       from Windows (fog, stencil, texturing, user clip planes, point sprites
- *                       and scale, vertex blending, depth bias, dithering, line antialiasing,
- *                       sRGB writes).
+ *                       and scale, vertex blending, depth bias, line antialiasing, sRGB
+ *                       writes). A draw with one of them away from its default is reported
+ *                       (d3d9emu/fidelity.py: a warning, or an error in strict mode).
  *
  * state.c builds from it the defaults, the list of known states, their names and kinds, which
  * Python's SetRenderState / GetRenderState read through d3d9emu_render_state_info and
@@ -35,7 +37,7 @@
     X(ZFUNC, D3DCMP_LESSEQUAL, DWORD, USED)                                     \
     X(ALPHAREF, 0, DWORD, USED)                                                 \
     X(ALPHAFUNC, D3DCMP_ALWAYS, DWORD, USED)                                    \
-    X(DITHERENABLE, 0, DWORD, IGNORED)                                          \
+    X(DITHERENABLE, 0, DWORD, NO_EFFECT)                                        \
     X(ALPHABLENDENABLE, 0, DWORD, USED)                                         \
     X(FOGENABLE, 0, DWORD, IGNORED)                                             \
     X(SPECULARENABLE, 0, DWORD, USED)                                           \

@@ -8,6 +8,7 @@ from ._version import __version__  # noqa: F401
 from .constants import *  # noqa: F401,F403
 from .constants import __all__ as _constants_all
 from .hresult import D3DError, FAILED, HR, SUCCEEDED
+from .fidelity import D3D9EmuWarning
 from .types import *  # noqa: F401,F403
 from .types import __all__ as _types_all
 from .direct3d9 import Direct3DCreate9, IDirect3D9
@@ -27,4 +28,4 @@ __all__ = (list(_constants_all) + list(_types_all) + list(_d3dx_all) + list(_din
     "IDirect3DIndexBuffer9", "IDirect3DVertexBuffer9", "IDirect3DSurface9", "IDirect3DVertexDeclaration9",
     "IDirect3DStateBlock9",
 ])
-__all__ += ["IDirect3DVertexShader9", "IDirect3DPixelShader9"]
+__all__ += ["IDirect3DVertexShader9", "IDirect3DPixelShader9", "D3D9EmuWarning"]

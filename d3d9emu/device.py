@@ -22,6 +22,7 @@ from .buffers import IDirect3DIndexBuffer9, IDirect3DVertexBuffer9
 from .caps import device_caps, display_mode
 from .d3dx.image import D3DXSaveSurfaceToFile
 from .d3dx.math import D3DXMATRIX
+from .fidelity import lenient, notice, report, strict_from_environment
 from .hresult import D3DError, invalid_call
 from .ref import RefBackend
 from .resource import Unknown
@@ -52,6 +53,18 @@ _MATERIAL_BYTES = ctypes.sizeof(D3DMATERIAL9)
 # the D3D9EMU_RS_* bits of every render-state slot, read once from the table in
 # csrc/render_states.h (0: not a D3DRENDERSTATETYPE value)
 _RS_INFO = tuple(lib.d3d9emu_render_state_info(i) for i in range(lib.D3D9EMU_RENDER_STATE_SLOTS))
+
+
+def _default_render_states():
+    st = ffi.new("struct d3d9emu_state *")
+    lib.d3d9emu_state_reset(st, 0, 1, 1)
+    return tuple(int(v) for v in st.rs)
+
+
+_RS_DEFAULTS = _default_render_states()
+# the states d3d9emu stores but does not emulate (render_states.h: IGNORED)
+_RS_UNMODELLED = frozenset(i for i, info in enumerate(_RS_INFO)
+                           if info and not info & (lib.D3D9EMU_RS_USED | lib.D3D9EMU_RS_NO_EFFECT))
 
 
 def _render_state_info(State):
@@ -114,6 +127,11 @@ def _user_buffer(data):
                            "array), not %s" % type(data).__name__) from None
 
 
+class _NoStream(Exception):
+    """A draw's declaration reads a stream with no vertex buffer (Windows draws nothing and
+    returns D3D_OK: Wine device.c test_draw_primitive)."""
+
+
 class _UserStream:
     """Stream-0 memory of an UP draw: stands in for a vertex buffer for one draw."""
     _interface = "user memory"
@@ -164,6 +182,8 @@ class IDirect3DDevice9(Unknown):
             self._backend = None
         self._capture_dir = os.environ.get("D3D9EMU_CAPTURE_DIR") or None
         self.frame_count = 0
+        self._strict = strict_from_environment()    # d3d9emu.fidelity
+        self._reported = set()
         self._shaders = ShaderBindings(flags)
         self._create_swap_chain(pp)
         self._reset_state()
@@ -208,6 +228,8 @@ class IDirect3DDevice9(Unknown):
         self._bind_render_target(rt)
         self._bind_depth(self._auto_depth)
         self._streams = [None] * lib.D3D9EMU_MAX_STREAMS
+        self._null_streams = {}        # stream -> (offset, stride) set with a NULL buffer
+        self._unmodelled = set()       # IGNORED render states away from their defaults
         self._limit_cache = None
         for i in range(lib.D3D9EMU_MAX_STREAMS):
             self._desc.streams[i].data = ffi.NULL
@@ -336,13 +358,17 @@ class IDirect3DDevice9(Unknown):
             raise ValueError("threads must be 0 (automatic), 1 or 2, not %r" % n)
         self._state.threads = n
 
-    def set_options(self, force_generic=None, simd=None):
+    def set_options(self, force_generic=None, simd=None, strict=None):
         """How the C rasterizer draws, for tests and measurements. ``force_generic=True`` runs
         every draw through the generic span functions instead of the specialised fast paths
         (D3D9EMU_FORCE_GENERIC=1 does the same for unmodified programs); ``simd=False`` gives
         the fast paths their portable C loops instead of the AVX-512 ones. None leaves an
         option as it is. Frames are bit-identical either way; the reference device has no
-        fast paths and is not affected."""
+        fast paths and is not affected. ``strict=True``: Windows' rules exactly, and a
+        D3DError for what d3d9emu would otherwise only warn about (d3d9emu.fidelity;
+        D3D9EMU_STRICT=1 sets it for new devices)."""
+        if strict is not None:
+            self._strict = bool(strict)
         self._finish_draws()           # no option changes under a draw still running
         options = self._state.options
         for flag, on in ((lib.D3D9EMU_OPT_FORCE_GENERIC, force_generic),
@@ -572,7 +598,13 @@ class IDirect3DDevice9(Unknown):
         if isinstance(Value, float) and not info & lib.D3D9EMU_RS_FLOAT:
             raise TypeError("%s holds a DWORD, not a float (floats are for the float states, such as "
                             "D3DRS_POINTSIZE)" % ffi.string(lib.d3d9emu_render_state_name(State)).decode())
-        self._rs[State] = _dword(Value)
+        v = self._rs[State] = _dword(Value)
+        if State in _RS_UNMODELLED:
+            # reported when a draw relies on it (d3d9emu.fidelity, docs/behaviour.md §13)
+            if v != _RS_DEFAULTS[State]:
+                self._unmodelled.add(State)
+            else:
+                self._unmodelled.discard(State)
         return D3D_OK
 
     def GetRenderState(self, State):
@@ -781,8 +813,8 @@ class IDirect3DDevice9(Unknown):
         self._check_alive()
         FVF = int(FVF)
         if FVF == 0:
-            self._set_decl(None, 0)
-            return D3D_OK
+            return D3D_OK      # leaves the declaration (and GetFVF) alone, as Wine d3d9 SetFVF
+
         decl = self._fvf_decls.get(FVF)
         if decl is None:
             decl = IDirect3DVertexDeclaration9(self, elements_from_fvf(FVF) + [_decl_end()])
@@ -801,7 +833,10 @@ class IDirect3DDevice9(Unknown):
         s = self._desc.streams[StreamNumber]
         self._limit_cache = None
         if pStreamData is None:
+            # offset and stride are kept as given (DXVK SetStreamSource; GetStreamSource
+            # returns them with the NULL buffer)
             self._streams[StreamNumber] = None
+            self._null_streams[StreamNumber] = (int(OffsetInBytes), int(Stride))
             s.data = ffi.NULL
             return D3D_OK
         if not isinstance(pStreamData, IDirect3DVertexBuffer9):
@@ -825,7 +860,7 @@ class IDirect3DDevice9(Unknown):
             raise invalid_call("stream %r: streams are 0..15" % (StreamNumber,))
         src = self._streams[StreamNumber]
         if src is None:
-            return None, 0, 0
+            return (None,) + self._null_streams.get(StreamNumber, (0, 0))
         src[0].AddRef()
         return src
 
@@ -873,8 +908,7 @@ class IDirect3DDevice9(Unknown):
         for s, end in decl._stream_ends:
             src = self._streams[s]
             if src is None:
-                raise invalid_call("stream %d, read by the vertex declaration, has no vertex buffer "
-                                   "(SetStreamSource)" % s)
+                raise _NoStream(s)
             vb, offset, stride = src
             if vb.released:
                 raise invalid_call("use of a released IDirect3DVertexBuffer9 bound to stream %d" % s)
@@ -932,8 +966,13 @@ class IDirect3DDevice9(Unknown):
         """A resource reached a count of zero: forget cached facts that depended on it."""
         self._limit_cache = None
 
-    def _submit(self):
+    def _submit(self, ib=None):
         d = self._desc
+        if self._strict:
+            self._draw_ib = ib
+            self._strict_draw_checks()
+        if self._unmodelled:
+            self._report_unmodelled()
         sh = self._shaders
         if sh.vs is not None or sh.ps is not None:
             self._check_shader_draw()
@@ -962,10 +1001,41 @@ class IDirect3DDevice9(Unknown):
                                % (e.vertex, d.vertex_limit))
         raise D3DError(hr, "the draw failed")
 
+    def _no_stream(self, e):
+        """A draw reading a stream with no vertex buffer: D3D_OK and nothing drawn, as on
+        Windows (Wine device.c test_draw_primitive), with a D3D9EmuWarning (Windows reads
+        whatever its driver reads there)."""
+        notice(self, ("no stream", e.args[0]), "a draw reads stream %d, which has no vertex buffer "
+               "(SetStreamSource): D3D_OK, as on Windows, and nothing is drawn" % e.args[0])
+        return D3D_OK
+
+    def _report_unmodelled(self):
+        """A draw with render states d3d9emu stores but does not emulate set away from their
+        defaults: a D3D9EmuWarning once per state, D3DERR_NOTAVAILABLE in strict mode."""
+        for state in sorted(self._unmodelled):
+            name = ffi.string(lib.d3d9emu_render_state_name(state)).decode()
+            report(self, ("render state", state), "%s = 0x%X: d3d9emu does not emulate this render state, so "
+                   "the frame may differ from Windows (docs/behaviour.md §13)" % (name, self._rs[state]),
+                   lib.D3DERR_NOTAVAILABLE)
+
+    def _strict_draw_checks(self):
+        """Strict mode: Windows' rules for a draw that the default mode relaxes (§13)."""
+        if not self._in_scene:
+            lenient(self, None, "a draw outside BeginScene / EndScene")
+        for k, src in enumerate(self._streams):
+            if src is not None and getattr(src[0], "_locks", 0):
+                lenient(self, None, "a draw from the vertex buffer on stream %d, which is still locked" % k)
+        ib = self._draw_ib
+        if ib is not None and ib._locks:
+            lenient(self, None, "a draw from an index buffer that is still locked")
+
     def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):
         self._check_alive()
         n = self._vertex_count(PrimitiveType, PrimitiveCount)
-        limit = self._vertex_limit()
+        try:
+            limit = self._vertex_limit()
+        except _NoStream as e:
+            return self._no_stream(e)
         if PrimitiveCount == 0:
             return D3D_OK
         if StartVertex < 0 or StartVertex + n > limit:
@@ -986,10 +1056,16 @@ class IDirect3DDevice9(Unknown):
         checked against the vertex buffers before anything is read."""
         self._check_alive()
         n = self._vertex_count(PrimitiveType, primCount)
-        limit = self._vertex_limit()
+        try:
+            limit = self._vertex_limit()
+        except _NoStream as e:
+            return self._no_stream(e)
         ib = self._indices
         if ib is None:
-            raise invalid_call("DrawIndexedPrimitive with no index buffer set (SetIndices)")
+            # D3D_OK on Windows with a declaration set (Wine device.c test_draw_primitive)
+            notice(self, "no indices", "DrawIndexedPrimitive with no index buffer set (SetIndices): D3D_OK, "
+                   "as on Windows, and nothing is drawn")
+            return D3D_OK
         if ib.released:
             raise invalid_call("use of a released IDirect3DIndexBuffer9")
         if primCount == 0 or NumVertices == 0:
@@ -1004,7 +1080,7 @@ class IDirect3DDevice9(Unknown):
         d.index_size = ib.index_size
         d.indices = ib._cptr + startIndex * ib.index_size
         d.vertex_limit = limit
-        return self._submit()
+        return self._submit(ib)
 
     def _with_user_stream(self, data, stride, draw):
         """Run draw() with user memory as stream 0; afterwards stream 0 is unset (§7.2)."""
@@ -1020,10 +1096,16 @@ class IDirect3DDevice9(Unknown):
         s.data = user._cptr
         s.stride = stride
         s.size = user._length
+        # Afterwards stream 0 has no buffer, offset 0 and stride 0; a failed draw leaves the
+        # UP stride (Wine device.c test_draw_primitive, values from Windows).
+        kept = (0, int(stride))
         try:
-            return draw()
+            hr = draw()
+            kept = (0, 0)
+            return hr
         finally:
             self._streams[0] = None
+            self._null_streams[0] = kept
             self._limit_cache = None
             s.data = ffi.NULL
 
@@ -1046,7 +1128,10 @@ class IDirect3DDevice9(Unknown):
             raise invalid_call("pIndexData holds %d indices; the draw needs %d" % (len(ibuf) // isize, n))
 
         def draw():
-            limit = self._vertex_limit()
+            try:
+                limit = self._vertex_limit()
+            except _NoStream as e:
+                return self._no_stream(e)
             if PrimitiveCount == 0 or NumVertices == 0:
                 return D3D_OK
             d = self._desc
@@ -1097,7 +1182,11 @@ class IDirect3DDevice9(Unknown):
         current streams, as a dict of numpy arrays: position (x, y, z, rhw in screen space),
         diffuse and specular (rgba floats in [0, 1])."""
         self._check_alive()
-        limit = self._vertex_limit()
+        try:
+            limit = self._vertex_limit()
+        except _NoStream as e:
+            raise invalid_call("stream %d, read by the vertex declaration, has no vertex buffer "
+                               "(SetStreamSource)" % e.args[0]) from None
         if self._shaders.vs is not None:
             self._check_shader_draw(pixel=False)
         if SrcStartIndex < 0 or VertexCount < 0 or SrcStartIndex + VertexCount > limit:

@@ -10,6 +10,7 @@ import numpy as np
 
 from ._ffi import ffi, lib
 from .hresult import D3DError, invalid_call
+from .fidelity import lenient
 from .resource import Unknown
 from .types import D3DLOCKED_RECT, D3DSURFACE_DESC
 
@@ -93,6 +94,11 @@ class IDirect3DSurface9(Unknown):
         self._check_alive()
         if self._locked:
             raise invalid_call("LockRect of a surface that is already locked")
+        dev = self._device
+        if getattr(dev, "_strict", False) and any(s is self for s in dev._back_buffers) \
+                and not dev._pp.Flags & lib.D3DPRESENTFLAG_LOCKABLE_BACKBUFFER:
+            # Windows refuses; d3d9emu's default mode allows it for headless capture (§13)
+            lenient(dev, None, "LockRect of a back buffer created without D3DPRESENTFLAG_LOCKABLE_BACKBUFFER")
         if pRect is None:
             bits = self._data
         else:

@@ -107,6 +107,11 @@ def fvf_from_elements(elements):
             fvf |= size_bits << (16 + 2 * i)
         else:
             return 0
+    if not fvf & lib.D3DFVF_POSITION_MASK and fvf & (lib.D3DFVF_NORMAL | lib.D3DFVF_PSIZE | lib.D3DFVF_DIFFUSE
+                                                      | lib.D3DFVF_SPECULAR):
+        # a normal, point size or colour without a position has no FVF (Wine device.c's
+        # declaration-to-FVF table, values from Windows)
+        return 0
     try:
         canonical = elements_from_fvf(fvf)
     except Exception:

@@ -22,8 +22,11 @@ def test_draw_without_declaration(device):
 
 
 def test_draw_without_stream(device):
+    """D3D_OK on Windows (Wine device.c test_draw_primitive); d3d9emu draws nothing and warns."""
     device.SetFVF(D3DFVF_XYZ)
-    invalid(device.DrawPrimitive, D3DPT_TRIANGLELIST, 0, 1, match="stream 0")
+    with pytest.warns(D3D9EmuWarning, match="stream 0"):
+        assert device.DrawPrimitive(D3DPT_TRIANGLELIST, 0, 1) == D3D_OK
+    assert device.stats["draws"] == 0
 
 
 def test_vertex_range_past_the_buffer(device):
@@ -59,7 +62,9 @@ def test_indexed_draw_without_index_buffer(device):
     vb = device.CreateVertexBuffer(4 * 16, 0, 0, D3DPOOL_MANAGED)
     device.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
     device.SetStreamSource(0, vb, 0, 16)
-    invalid(device.DrawIndexedPrimitive, D3DPT_TRIANGLELIST, 0, 0, 4, 0, 1, match="no index buffer")
+    # D3D_OK on Windows with a declaration set (Wine device.c test_draw_primitive)
+    with pytest.warns(D3D9EmuWarning, match="no index buffer"):
+        assert device.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, 4, 0, 1) == D3D_OK
 
 
 def test_up_draws(device):

@@ -71,9 +71,12 @@ def test_viewport_roundtrip_and_validation(device):
     device.SetViewport(D3DVIEWPORT9(4, 8, 16, 20, 0.25, 0.75))
     vp = device.GetViewport()
     assert (vp.X, vp.Y, vp.Width, vp.Height, vp.MinZ, vp.MaxZ) == (4, 8, 16, 20, 0.25, 0.75)
-    with pytest.raises(D3DError) as e:
-        device.SetViewport(D3DVIEWPORT9(60, 0, 16, 16, 0, 1))
-    assert e.value.hr == D3DERR_INVALIDCALL
+    device.SetViewport(D3DVIEWPORT9(60, 0, 16, 16, 0, 1))   # past the target: valid in D3D9 (§1.5)
+    assert device.GetViewport().X == 60
+    for bad in (D3DVIEWPORT9(0, 0, 0, 16, 0, 1), D3DVIEWPORT9(1 << 24, 0, 16, 16, 0, 1)):
+        with pytest.raises(D3DError) as e:
+            device.SetViewport(bad)
+        assert e.value.hr == D3DERR_INVALIDCALL
 
 
 def test_material_roundtrip(device):

@@ -168,3 +168,122 @@ def test_pretransformed_z_clipped_with_depth_test(make_device):
     green = frame(dev)[:, :, 1] == 255
     # z = -0.5 + 2 x / 64: inside [0, 1] for x in [16, 48]
     assert green[:, 20:44].all() and not green[:, :12].any() and not green[:, 52:].any()
+
+
+# ------------------------------------------------------------------ streams, declarations, FVF
+class PosColor(Structure):
+    _fields_ = [("x", FLOAT), ("y", FLOAT), ("z", FLOAT), ("color", DWORD)]
+
+
+# Wine's test draws two triangles (6 vertices) from its 4-vertex quad, which Windows does not
+# check; d3d9emu checks every vertex a draw reads, so here the list has its 6 vertices.
+RED_QUAD = (PosColor * 6)(PosColor(-1, -1, 0, 0xFFFF0000), PosColor(-1, 1, 0, 0xFFFF0000),
+                          PosColor(1, 1, 0, 0xFFFF0000), PosColor(1, -1, 0, 0xFFFF0000),
+                          PosColor(-1, -1, 0, 0xFFFF0000), PosColor(1, 1, 0, 0xFFFF0000))
+QUAD6 = np.array([0, 1, 2, 3, 0, 2], np.uint16)
+POS_COLOR = [D3DVERTEXELEMENT9(0, 0, D3DDECLTYPE_FLOAT3, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_POSITION, 0),
+             D3DVERTEXELEMENT9(0, 12, D3DDECLTYPE_D3DCOLOR, D3DDECLMETHOD_DEFAULT, D3DDECLUSAGE_COLOR, 0),
+             D3DDECL_END()]
+
+
+def stream0(dev):
+    vb, offset, stride = dev.GetStreamSource(0)
+    if vb is not None:
+        vb.Release()
+    return vb, offset, stride
+
+
+def test_draw_primitive_stream_rules(make_device):
+    """Wine device.c test_draw_primitive, step by step with the values Windows returns."""
+    dev = make_device(32, 32)
+    dev.SetRenderState(D3DRS_LIGHTING, FALSE)
+    decl = dev.CreateVertexDeclaration(POS_COLOR)
+    vb = dev.CreateVertexBuffer(ctypes.sizeof(RED_QUAD), 0, 0, D3DPOOL_DEFAULT)
+    vb.Lock(0, 0, 0)[:] = np.frombuffer(bytes(RED_QUAD), np.uint8)
+    vb.Unlock()
+    ib = dev.CreateIndexBuffer(QUAD6.nbytes, 0, D3DFMT_INDEX16, D3DPOOL_DEFAULT)
+    ib.Lock(0, 0, 0)[:] = QUAD6
+    ib.Unlock()
+    stride = ctypes.sizeof(PosColor)
+    dev.SetStreamSource(0, vb, 0, stride)
+    dev.BeginScene()
+    dev.SetVertexDeclaration(None)
+    with pytest.raises(D3DError) as e:                       # no declaration: INVALIDCALL
+        dev.DrawPrimitive(D3DPT_TRIANGLELIST, 0, 2)
+    assert e.value.hr == D3DERR_INVALIDCALL
+    assert stream0(dev) == (vb, 0, stride)
+    with pytest.raises(D3DError):
+        dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 2, RED_QUAD, stride)
+    assert stream0(dev) == (None, 0, stride)                 # a failed UP draw keeps the stride
+    dev.SetIndices(ib)
+    with pytest.raises(D3DError):
+        dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, 4, 2, QUAD6, D3DFMT_INDEX16, RED_QUAD, stride)
+    assert dev.GetIndices() is None                          # and unsets the indices
+    dev.SetVertexDeclaration(decl)
+    with pytest.warns(D3D9EmuWarning):                       # stream 0 has no buffer: D3D_OK
+        assert dev.DrawPrimitive(D3DPT_TRIANGLELIST, 0, 2) == D3D_OK
+    assert dev.DrawPrimitiveUP(D3DPT_TRIANGLELIST, 2, RED_QUAD, stride) == D3D_OK
+    assert stream0(dev) == (None, 0, 0)                      # a successful one clears it
+    dev.SetIndices(None)
+    # no indices, no stream: D3D_OK (the warning about stream 0 came once, above)
+    assert dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, 4, 0, 2) == D3D_OK
+    dev.SetIndices(ib)
+    assert dev.DrawIndexedPrimitive(D3DPT_TRIANGLELIST, 0, 0, 4, 0, 2) == D3D_OK
+    assert dev.DrawIndexedPrimitiveUP(D3DPT_TRIANGLELIST, 0, 4, 2, QUAD6, D3DFMT_INDEX16, RED_QUAD, stride) == D3D_OK
+    dev.EndScene()
+    assert tuple(frame(dev)[16, 16, :3]) == (255, 0, 0)     # the UP draws drew
+
+
+def test_null_stream_source_keeps_offset_and_stride(device):
+    """SetStreamSource with a NULL buffer stores its offset and stride (DXVK; Wine
+    test_set_stream_source sets NULL with offsets 0..4, which must succeed for 0 and 4)."""
+    vb = device.CreateVertexBuffer(512, 0, 0, D3DPOOL_DEFAULT)
+    device.SetStreamSource(0, vb, 4, 32)
+    for offset in (0, 4):
+        device.SetStreamSource(0, None, offset, 0)
+        assert device.GetStreamSource(0) == (None, offset, 0)
+    device.SetStreamSource(0, None, 8, 32)
+    assert device.GetStreamSource(0) == (None, 8, 32)
+
+
+@pytest.mark.parametrize("usage,dtype,index,fvf", [
+    (D3DDECLUSAGE_POSITION, D3DDECLTYPE_FLOAT3, 0, D3DFVF_XYZ),
+    (D3DDECLUSAGE_POSITIONT, D3DDECLTYPE_FLOAT4, 0, D3DFVF_XYZRHW),
+    (D3DDECLUSAGE_NORMAL, D3DDECLTYPE_FLOAT3, 0, 0),
+    (D3DDECLUSAGE_PSIZE, D3DDECLTYPE_FLOAT1, 0, 0),
+    (D3DDECLUSAGE_COLOR, D3DDECLTYPE_D3DCOLOR, 0, 0),
+    (D3DDECLUSAGE_COLOR, D3DDECLTYPE_D3DCOLOR, 1, 0),
+])
+def test_declaration_to_fvf(usage, dtype, index, fvf, device):
+    """Wine device.c's declaration-to-FVF table: a declaration of one element gives GetFVF its
+    FVF, and a normal, point size, diffuse or specular alone gives 0 (values from Windows)."""
+    decl = device.CreateVertexDeclaration([D3DVERTEXELEMENT9(0, 0, dtype, D3DDECLMETHOD_DEFAULT, usage, index),
+                                           D3DDECL_END()])
+    device.SetVertexDeclaration(decl)
+    assert device.GetFVF() == fvf
+
+
+def test_setfvf_0_leaves_the_declaration(device):
+    """SetFVF(0) succeeds and changes nothing (Wine d3d9 SetFVF)."""
+    decl = device.CreateVertexDeclaration(POS_COLOR)
+    device.SetVertexDeclaration(decl)
+    device.SetFVF(0)
+    got = device.GetVertexDeclaration()
+    assert got is decl
+    got.Release()
+    device.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
+    device.SetFVF(0)
+    assert device.GetFVF() == D3DFVF_XYZ | D3DFVF_DIFFUSE
+
+
+def test_fvf_declaration_holds_its_own_reference(device):
+    """The declaration SetFVF makes belongs to the device: GetVertexDeclaration hands out a
+    reference of its own, and releasing that leaves the device's intact."""
+    device.SetFVF(D3DFVF_XYZ)
+    decl = device.GetVertexDeclaration()
+    assert decl.AddRef() == 3 and decl.Release() == 2
+    assert decl.Release() == 1
+    device.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
+    device.SetFVF(D3DFVF_XYZ)                                # the cached one again, alive
+    again = device.GetVertexDeclaration()
+    assert again is decl and again.Release() == 1

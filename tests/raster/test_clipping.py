@@ -111,8 +111,13 @@ def test_w_close_to_zero_and_huge_coordinates(make_device):
 
 @pytest.mark.parametrize("z,drawn", [(-0.01, False), (0.0, True), (1.0, True), (1.01, False)])
 def test_pretransformed_depth_is_clipped_to_0_1(z, drawn, make_device):
-    # XYZRHW vertices with z outside [0, 1] are depth-clipped, as Wine and DXVK do (docs/behaviour.md §6.5)
+    # XYZRHW vertices with z outside [0, 1] are depth-clipped when there is a depth test, as Wine
+    # and DXVK do (docs/behaviour.md §6.5); without one they are drawn (tests/conformance/
+    # test_wine_behaviour.py, Wine zenable_test)
     dev = make_device(16, 16)
     count_mode(dev)
+    dev.SetRenderState(D3DRS_ZENABLE, D3DZB_TRUE)
+    dev.SetRenderState(D3DRS_ZFUNC, D3DCMP_ALWAYS)
+    dev.SetRenderState(D3DRS_ZWRITEENABLE, FALSE)
     draw_tl(dev, D3DPT_TRIANGLESTRIP, tl_vertices([(0, 0, z), (16, 0, z), (0, 16, z), (16, 16, z)], 1))
     assert (coverage(dev).sum() == 256) == drawn
