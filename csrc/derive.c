@@ -147,6 +147,16 @@ static void derive_fragment_state(struct frag_state *fs, const struct d3d9emu_st
     /* D3DZB_USEW is treated as D3DZB_TRUE: d3d9emu has no w-buffer. */
     fs->ztest = rs[D3DRS_ZENABLE] != D3DZB_FALSE && fs->dclass != DEPTH_NONE;
     fs->zwrite = fs->ztest && rs[D3DRS_ZWRITEENABLE] != 0;
+    /* stencil (docs/behaviour.md §2.10): only D24S8 has a stencil here */
+    fs->stencil = rs[D3DRS_STENCILENABLE] != 0 && t->depth && t->depth_format == D3DFMT_D24S8;
+    fs->two_sided = rs[D3DRS_TWOSIDEDSTENCILMODE] != 0;
+    fs->sref = rs[D3DRS_STENCILREF] & 0xffu;
+    fs->smask = rs[D3DRS_STENCILMASK] & 0xffu;
+    fs->swmask = rs[D3DRS_STENCILWRITEMASK] & 0xffu;
+    fs->sface[0] = (struct stencil_face){(int)rs[D3DRS_STENCILFUNC], (int)rs[D3DRS_STENCILFAIL],
+                                         (int)rs[D3DRS_STENCILZFAIL], (int)rs[D3DRS_STENCILPASS]};
+    fs->sface[1] = (struct stencil_face){(int)rs[D3DRS_CCW_STENCILFUNC], (int)rs[D3DRS_CCW_STENCILFAIL],
+                                         (int)rs[D3DRS_CCW_STENCILZFAIL], (int)rs[D3DRS_CCW_STENCILPASS]};
     fs->zfunc = (int)rs[D3DRS_ZFUNC];
     fs->alphatest = rs[D3DRS_ALPHATESTENABLE] != 0 && rs[D3DRS_ALPHAFUNC] != D3DCMP_ALWAYS;
     fs->alphafunc = (int)rs[D3DRS_ALPHAFUNC];

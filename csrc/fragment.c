@@ -20,6 +20,7 @@ void span_generic(struct raster *r, const struct tri *t, int y, int xl, int xr)
     const struct frag_state *fs = &r->d->fs;
     const struct d3d9emu_target *tg = &r->d->target;
     const int ztest = fs->ztest, zwrite = fs->zwrite, zfunc = fs->zfunc, dclass = fs->dclass;
+    const int stencil = fs->stencil;
     const int phong = r->d->phong, flat = fs->flat;
     const int persp = t->persp;
     uint32_t *crow = (uint32_t *)(tg->color + (size_t)y * tg->color_pitch);
@@ -34,7 +35,7 @@ void span_generic(struct raster *r, const struct tri *t, int y, int xl, int xr)
     for (int xc = xl; xc <= xr; xc += BATCH) {
         const int n = xr - xc + 1 < BATCH ? xr - xc + 1 : BATCH;
         const int off = xc - xl + row.i0;        /* walk index of the batch's first pixel */
-        uint8_t m[BATCH];
+        uint8_t m[BATCH], zpass[BATCH];
         uint32_t zq[BATCH];
         float zf[BATCH];
         int any = 0;
@@ -59,9 +60,16 @@ void span_generic(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 }
                 for (int i = 0; i < n; i++) any |= m[i];
             }
-            if (!any) continue;
+            if (stencil) {
+                /* the stencil operations need every fragment the alpha test keeps */
+                memcpy(zpass, m, (size_t)n);
+                memset(m, 1, (size_t)n);
+            } else if (!any) {
+                continue;
+            }
         } else {
             memset(m, 1, (size_t)n);
+            if (stencil) memset(zpass, 1, (size_t)n);
         }
 
         /* colour from the varyings */
@@ -94,6 +102,13 @@ void span_generic(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 m[i] &= (uint8_t)alpha_passes(fs, c[3][i]);
                 any |= m[i];
             }
+            if (!any) continue;
+        }
+
+        if (stencil) {
+            stencil_batch(fs, t->ccw, (uint32_t *)drow + xc, n, m, zpass);
+            any = 0;
+            for (int i = 0; i < n; i++) any |= m[i];
             if (!any) continue;
         }
 
@@ -195,7 +210,7 @@ span_fn choose_span(const struct draw_state *d, small_fn *small)
     const struct frag_state *fs = &d->fs;
     *small = NULL;
     if (d->options & D3D9EMU_OPT_FORCE_GENERIC || d->phong) return span_generic;
-    if (fs->alphatest || fs->blend || fs->writemask != 0xf) return span_generic;
+    if (fs->alphatest || fs->blend || fs->writemask != 0xf || fs->stencil) return span_generic;
     if (d->target.color_format != D3DFMT_A8R8G8B8 && d->target.color_format != D3DFMT_X8R8G8B8)
         return span_generic;
     int z = 0;
@@ -225,6 +240,7 @@ void fragment_single(struct raster *r, int x, int y, double z, const float *var)
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
     uint32_t zq = 0;
     float zf = 0.0f;
+    uint8_t zpass = 1;
     if (fs->ztest) {
         int pass;
         if (fs->dclass == DEPTH_32F) {
@@ -237,11 +253,17 @@ void fragment_single(struct raster *r, int x, int y, double z, const float *var)
                                                      : ((uint32_t *)drow)[x];
             pass = compare(fs->zfunc, zq, stored);
         }
-        if (!pass) return;
+        if (!pass && !fs->stencil) return;
+        zpass = (uint8_t)pass;
     }
     float c[4] = {var[0], var[1], var[2], var[3]};
     if (r->d->phong) phong_pixel(r->d, var, c);
     if (fs->alphatest && !alpha_passes(fs, c[3])) return;
+    if (fs->stencil) {
+        uint8_t m = 1;       /* lines and points are clockwise */
+        stencil_batch(fs, 0, (uint32_t *)drow + x, 1, &m, &zpass);
+        if (!m) return;
+    }
     if (fs->zwrite) {
         if (fs->dclass == DEPTH_16) ((uint16_t *)drow)[x] = (uint16_t)zq;
         else if (fs->dclass == DEPTH_24) ((uint32_t *)drow)[x] = (zq << 8) | (((uint32_t *)drow)[x] & 0xffu);

@@ -106,8 +106,18 @@ static inline enum depth_class depth_format_class(uint32_t format, double *scale
 }
 
 /* What the fragment stage does, derived from the render states at each draw. */
+/* The stencil function and operations of one face (stencil.c). */
+struct stencil_face {
+    int func, fail, zfail, pass;
+};
+
 struct frag_state {
     int ztest, zwrite, zfunc;
+    /* stencil (stencil.c): STENCILENABLE with a D24S8 surface; sface[1] for counter-clockwise
+     * triangles when two_sided */
+    int stencil, two_sided;
+    uint32_t sref, smask, swmask;
+    struct stencil_face sface[2];
     int dclass;
     double zscale;              /* 2^bits - 1 of the depth format */
     int alphatest, alphafunc, alpharef;
@@ -213,6 +223,7 @@ struct tri {
     struct edge e[3];
     int col0;
     int persp;                   /* 0 when 1/w is the same at the three vertices */
+    int ccw;                     /* counter-clockwise on screen (two-sided stencil) */
     /* depth: in [0, 1] units (double), and for unorm formats a 64-bit fixed-point walk
      * Z(x, y) = Z + dZx (x - col0) when zint (always, but for degenerate slivers) */
     double rz, dzdx, dzdy;
@@ -359,6 +370,10 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
 /* fragment.c */
 span_fn choose_span(const struct draw_state *d, small_fn *small);
 void fragment_single(struct raster *r, int x, int y, double z, const float *var);
+/* stencil.c: the stencil test and operations on n D24S8 pixels dp for the fragments m[i] != 0
+ * (alpha test passed), with zpass[i] the depth test's result; m[i] becomes whether the fragment
+ * passed both and goes on to be written. */
+void stencil_batch(const struct frag_state *fs, int ccw, uint32_t *dp, int n, uint8_t *m, const uint8_t *zpass);
 
 /* lines.c */
 void draw_line(struct raster *r, const struct pvert *a, const struct pvert *b, const float *va, const float *vb,

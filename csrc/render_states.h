@@ -12,7 +12,7 @@
  *                       debug monitor token, and dithering, which d3d9emu never does on its
  *                       8-bit-per-channel targets, as DXVK ignores it);
  *            IGNORED    stored and read back, but not emulated: a frame that relies on it differs
- *                       from Windows (fog, stencil, texturing, user clip planes, point sprites
+ *                       from Windows (fog, texturing, user clip planes, point sprites
  *                       and scale, vertex blending, depth bias, line antialiasing, sRGB
  *                       writes). A draw with one of them away from its default is reported
  *                       (d3d9emu/fidelity.py: a warning, or an error in strict mode).
@@ -47,14 +47,14 @@
     X(FOGEND, 1.0f, FLOAT, IGNORED)                                             \
     X(FOGDENSITY, 1.0f, FLOAT, IGNORED)                                         \
     X(RANGEFOGENABLE, 0, DWORD, IGNORED)                                        \
-    X(STENCILENABLE, 0, DWORD, IGNORED)                                         \
-    X(STENCILFAIL, D3DSTENCILOP_KEEP, DWORD, IGNORED)                           \
-    X(STENCILZFAIL, D3DSTENCILOP_KEEP, DWORD, IGNORED)                          \
-    X(STENCILPASS, D3DSTENCILOP_KEEP, DWORD, IGNORED)                           \
-    X(STENCILFUNC, D3DCMP_ALWAYS, DWORD, IGNORED)                               \
-    X(STENCILREF, 0, DWORD, IGNORED)                                            \
-    X(STENCILMASK, 0xffffffffu, DWORD, IGNORED)                                 \
-    X(STENCILWRITEMASK, 0xffffffffu, DWORD, IGNORED)                            \
+    X(STENCILENABLE, 0, DWORD, USED)                                            \
+    X(STENCILFAIL, D3DSTENCILOP_KEEP, DWORD, USED)                              \
+    X(STENCILZFAIL, D3DSTENCILOP_KEEP, DWORD, USED)                             \
+    X(STENCILPASS, D3DSTENCILOP_KEEP, DWORD, USED)                              \
+    X(STENCILFUNC, D3DCMP_ALWAYS, DWORD, USED)                                  \
+    X(STENCILREF, 0, DWORD, USED)                                               \
+    X(STENCILMASK, 0xffffffffu, DWORD, USED)                                    \
+    X(STENCILWRITEMASK, 0xffffffffu, DWORD, USED)                               \
     X(TEXTUREFACTOR, 0xffffffffu, DWORD, IGNORED)                               \
     X(WRAP0, 0, DWORD, IGNORED)                                                 \
     X(WRAP1, 0, DWORD, IGNORED)                                                 \
@@ -105,11 +105,11 @@
     X(ADAPTIVETESS_Z, 1.0f, FLOAT, NO_EFFECT)                                   \
     X(ADAPTIVETESS_W, 0.0f, FLOAT, NO_EFFECT)                                   \
     X(ENABLEADAPTIVETESSELLATION, 0, DWORD, NO_EFFECT)                          \
-    X(TWOSIDEDSTENCILMODE, 0, DWORD, IGNORED)                                   \
-    X(CCW_STENCILFAIL, D3DSTENCILOP_KEEP, DWORD, IGNORED)                       \
-    X(CCW_STENCILZFAIL, D3DSTENCILOP_KEEP, DWORD, IGNORED)                      \
-    X(CCW_STENCILPASS, D3DSTENCILOP_KEEP, DWORD, IGNORED)                       \
-    X(CCW_STENCILFUNC, D3DCMP_ALWAYS, DWORD, IGNORED)                           \
+    X(TWOSIDEDSTENCILMODE, 0, DWORD, USED)                                      \
+    X(CCW_STENCILFAIL, D3DSTENCILOP_KEEP, DWORD, USED)                          \
+    X(CCW_STENCILZFAIL, D3DSTENCILOP_KEEP, DWORD, USED)                         \
+    X(CCW_STENCILPASS, D3DSTENCILOP_KEEP, DWORD, USED)                          \
+    X(CCW_STENCILFUNC, D3DCMP_ALWAYS, DWORD, USED)                              \
     X(COLORWRITEENABLE1, 0xf, DWORD, NO_EFFECT)                                 \
     X(COLORWRITEENABLE2, 0xf, DWORD, NO_EFFECT)                                 \
     X(COLORWRITEENABLE3, 0xf, DWORD, NO_EFFECT)                                 \

@@ -86,6 +86,7 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
         return;     /* a sliver of a clipped polygon that snapping turned over (or flattened) */
     }
     int o1 = 1, o2 = 2;
+    const int ccw = area < 0;
     if (area < 0) {             /* traverse everything as clockwise */
         o1 = 2; o2 = 1;
         area = -area;
@@ -114,6 +115,7 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
     double ia = (double)(SUBPIX * SUBPIX) / (double)area;
     const double rx = (double)col0 - x0, ry = (double)row0 - y0;
     t.col0 = (int)col0;
+    t.ccw = ccw;
 #define PLANE(a0, a1, a2, A, DX, DY)                                   \
     do {                                                               \
         double d1 = (double)(a1) - (double)(a0), d2 = (double)(a2) - (double)(a0); \

@@ -15,7 +15,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CSRC = os.path.join(os.path.dirname(HERE), "csrc")
 HEADERS = ["d3d9types.h", "d3d9emu.h", "shader_vm.h"]
 SOURCES = ["context.c", "state.c", "derive.c", "fetch.c", "vertex.c", "light.c", "clip.c", "setup.c",
-           "fragment.c", "fragment_avx512.c", "lines.c", "draw.c", "schedule.c", "threads.c", "surface.c",
+           "fragment.c", "fragment_avx512.c", "stencil.c", "lines.c", "draw.c", "schedule.c", "threads.c", "surface.c",
            "queue.c", "shader_vm.c", "shader_vm_native.c", "shader_vm_portable.c"]
 
 

@@ -44,6 +44,9 @@ def device_caps(devtype, software=False):
     c.ZCmpCaps = cmp_all
     c.AlphaCmpCaps = cmp_all
     c.SrcBlendCaps = c.DestBlendCaps = 0x3FFF     # ZERO .. BLENDFACTOR
+    c.StencilCaps = (lib.D3DSTENCILCAPS_KEEP | lib.D3DSTENCILCAPS_ZERO | lib.D3DSTENCILCAPS_REPLACE |
+                     lib.D3DSTENCILCAPS_INCRSAT | lib.D3DSTENCILCAPS_DECRSAT | lib.D3DSTENCILCAPS_INVERT |
+                     lib.D3DSTENCILCAPS_INCR | lib.D3DSTENCILCAPS_DECR | lib.D3DSTENCILCAPS_TWOSIDED)
     c.ShadeCaps = (lib.D3DPSHADECAPS_COLORGOURAUDRGB | lib.D3DPSHADECAPS_SPECULARGOURAUDRGB |
                    lib.D3DPSHADECAPS_ALPHAGOURAUDBLEND)
     c.LineCaps = lib.D3DLINECAPS_ZTEST | lib.D3DLINECAPS_BLEND | lib.D3DLINECAPS_ALPHACMP

@@ -1390,3 +1390,82 @@ def shader_loops_and_calls():
                ("SetVertexShaderConstantB", 0, [1], 1)]
     draws = [Draw(lib.D3DPT_TRIANGLELIST, 4, v, XYZC_FVF, calls=[NO_CULL, ("SetVertexShader", vs)] + consts)]
     return Scene("shader_loops_and_calls", draws)
+
+
+# ------------------------------------------------------------------------------------ stencil
+def _box(center, size):
+    """The 12 triangles of an axis-aligned box, outward faces clockwise seen from outside."""
+    cx, cy, cz = center
+    sx, sy, sz = (s / 2 for s in size)
+    c = [(cx + dx * sx, cy + dy * sy, cz + dz * sz) for dx in (-1, 1) for dy in (-1, 1) for dz in (-1, 1)]
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = []
+    for a, b, cc, d in faces:
+        tris += [c[a], c[b], c[cc], c[a], c[cc], c[d]]
+    return tris
+
+
+@hard
+def stencil_shadow_volume():
+    """Two-sided stencil as in a depth-fail shadow volume: a floor and a box, a volume box
+    through both drawn with CW ZFAIL DECR, CCW ZFAIL INCR (no colour, no depth write), then a
+    dark quad where the stencil is not 0, in perspective."""
+    calls = [NO_CULL, rs(lib.D3DRS_LIGHTING, 0)] + camera(eye=(0.3, 2.5, -4), at=(0, 0, 0), zn=0.5, zf=100.0)
+    floor = [(-3, 0, -3, 0xFF80C080), (-3, 0, 3, 0xFF80C080), (3, 0, 3, 0xFF60A060),
+             (-3, 0, -3, 0xFF80C080), (3, 0, 3, 0xFF60A060), (3, 0, -3, 0xFF60A060)]
+    draws = [Draw(lib.D3DPT_TRIANGLELIST, 2, records(XYZC, floor), XYZC_FVF, calls=calls)]
+    box = [(x, y, z, 0xFFC08040) for x, y, z in _box((0.4, 0.5, 0.3), (1, 1, 1))]
+    draws.append(Draw(lib.D3DPT_TRIANGLELIST, 12, records(XYZC, box), XYZC_FVF))
+    volume = [(x, y, z, 0xFFFFFFFF) for x, y, z in _box((0.9, 0.3, 0.5), (1.4, 3.0, 1.2))]
+    vcalls = [rs(lib.D3DRS_STENCILENABLE, 1), rs(lib.D3DRS_TWOSIDEDSTENCILMODE, 1),
+              rs(lib.D3DRS_ZWRITEENABLE, 0), rs(lib.D3DRS_COLORWRITEENABLE, 0),
+              rs(lib.D3DRS_STENCILFUNC, lib.D3DCMP_ALWAYS), rs(lib.D3DRS_CCW_STENCILFUNC, lib.D3DCMP_ALWAYS),
+              rs(lib.D3DRS_STENCILZFAIL, lib.D3DSTENCILOP_DECR), rs(lib.D3DRS_CCW_STENCILZFAIL, lib.D3DSTENCILOP_INCR)]
+    draws.append(Draw(lib.D3DPT_TRIANGLELIST, 12, records(XYZC, volume), XYZC_FVF, calls=vcalls))
+    shade = tl_triangles([[(0, 0, 0, 1), (64, 0, 0, 1), (64, 64, 0, 1)], [(0, 0, 0, 1), (64, 64, 0, 1), (0, 64, 0, 1)]],
+                         [0x80000000] * 6,
+                         calls=[rs(lib.D3DRS_COLORWRITEENABLE, 0xF), rs(lib.D3DRS_TWOSIDEDSTENCILMODE, 0),
+                                rs(lib.D3DRS_ZENABLE, 0), rs(lib.D3DRS_STENCILFUNC, lib.D3DCMP_NOTEQUAL),
+                                rs(lib.D3DRS_STENCILREF, 0), rs(lib.D3DRS_STENCILZFAIL, lib.D3DSTENCILOP_KEEP),
+                                rs(lib.D3DRS_ALPHABLENDENABLE, 1), rs(lib.D3DRS_SRCBLEND, lib.D3DBLEND_SRCALPHA),
+                                rs(lib.D3DRS_DESTBLEND, lib.D3DBLEND_INVSRCALPHA)])
+    draws.append(shade)
+    return Scene("stencil_shadow_volume", draws)
+
+
+@hard
+def stencil_ops_masks():
+    """Every D3DSTENCILOP on overlapping triangles with masks: REPLACE / INCR / DECR / INVERT /
+    INCRSAT / DECRSAT / ZERO passes under STENCILMASK and WRITEMASK, then EQUAL tests with
+    several references, an alpha-tested pass and lines."""
+    rng = np.random.default_rng(7)
+    draws = []
+    ops = [lib.D3DSTENCILOP_REPLACE, lib.D3DSTENCILOP_INCR, lib.D3DSTENCILOP_DECR, lib.D3DSTENCILOP_INVERT,
+           lib.D3DSTENCILOP_INCRSAT, lib.D3DSTENCILOP_DECRSAT, lib.D3DSTENCILOP_ZERO, lib.D3DSTENCILOP_KEEP]
+    for k, op in enumerate(ops * 2):
+        tris = [[tuple(rng.uniform(-8, 72, 2)) + (float(rng.uniform(0.1, 0.9)), 1.0) for _ in range(3)]
+                for _ in range(3)]
+        calls = [NO_CULL, rs(lib.D3DRS_STENCILENABLE, 1), rs(lib.D3DRS_STENCILPASS, op),
+                 rs(lib.D3DRS_STENCILZFAIL, ops[(k + 3) % 8]), rs(lib.D3DRS_STENCILFAIL, ops[(k + 5) % 8]),
+                 rs(lib.D3DRS_STENCILFUNC, [lib.D3DCMP_ALWAYS, lib.D3DCMP_GREATER, lib.D3DCMP_LESSEQUAL][k % 3]),
+                 rs(lib.D3DRS_STENCILREF, int(rng.integers(0, 256))), rs(lib.D3DRS_STENCILMASK, [0xFF, 0x3C][k % 2]),
+                 rs(lib.D3DRS_STENCILWRITEMASK, [0xFF, 0xF0, 0x0F][k % 3]),
+                 rs(lib.D3DRS_ALPHATESTENABLE, int(k % 4 == 1)), rs(lib.D3DRS_ALPHAREF, 0x70),
+                 rs(lib.D3DRS_ALPHAFUNC, lib.D3DCMP_GREATER)]
+        colors = [argb(*(int(v) for v in rng.integers(0, 256, 3)), int(rng.integers(0, 256))) for _ in range(9)]
+        draws.append(tl_triangles(tris, colors, calls=calls))
+    lines = records(TL, [(float(rng.uniform(0, 64)), float(rng.uniform(0, 64)), 0.3, 1.0, 0xFFFFFFFF)
+                         for _ in range(16)])
+    draws.append(Draw(lib.D3DPT_LINELIST, 8, lines, TL_FVF,
+                      calls=[rs(lib.D3DRS_STENCILPASS, lib.D3DSTENCILOP_INVERT), rs(lib.D3DRS_STENCILFUNC, lib.D3DCMP_ALWAYS),
+                             rs(lib.D3DRS_ALPHATESTENABLE, 0)]))
+    for k, ref in enumerate([0, 1, 0x10, 0xFF]):
+        x0 = 16 * k
+        draws.append(tl_triangles([[(x0, 0, 0, 1), (x0 + 16, 0, 0, 1), (x0 + 16, 64, 0, 1)],
+                                   [(x0, 0, 0, 1), (x0 + 16, 64, 0, 1), (x0, 64, 0, 1)]],
+                                  [0xFF0000FF | (k * 0x3F << 16)] * 6,
+                                  calls=[rs(lib.D3DRS_STENCILFUNC, lib.D3DCMP_EQUAL), rs(lib.D3DRS_STENCILREF, ref),
+                                         rs(lib.D3DRS_STENCILMASK, 0xFF), rs(lib.D3DRS_STENCILPASS, lib.D3DSTENCILOP_KEEP),
+                                         rs(lib.D3DRS_STENCILZFAIL, lib.D3DSTENCILOP_KEEP),
+                                         rs(lib.D3DRS_STENCILFAIL, lib.D3DSTENCILOP_KEEP), rs(lib.D3DRS_ZENABLE, 0)]))
+    return Scene("stencil_ops_masks", draws)

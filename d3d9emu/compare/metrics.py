@@ -19,7 +19,7 @@ class Comparison:
     def as_dict(self):
         keys = ["name", "coverage_mismatches", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
-                "hal_seconds", "ref_seconds", "counter_mismatches"]
+                "hal_seconds", "ref_seconds", "counter_mismatches", "stencil_mismatches"]
         return {k: getattr(self, k, None) for k in keys}
 
     @property
@@ -32,7 +32,8 @@ class Comparison:
         colours = self.max_channel_error <= self.tolerance
         if self.tolerance <= 1:
             colours = colours and self.differing_share <= MAX_DIFFERING
-        return self.coverage_mismatches == 0 and not self.counter_mismatches and colours
+        return (self.coverage_mismatches == 0 and not self.counter_mismatches and colours
+                and not getattr(self, "stencil_mismatches", 0))
 
 
 def color_metrics(a, b, channels=4):
@@ -83,6 +84,9 @@ def compare_scene(scene, generic=False, images=False):
     for k, v in m.items():
         setattr(c, k, v)
     c.depth_max_lsb = depth_lsb_difference(hal.depth, ref.depth, scene.depth)
+    # the stencil (the low byte of D24S8) must match exactly
+    c.stencil_mismatches = (int(((hal.depth ^ ref.depth) & 0xFF).astype(bool).sum())
+                            if scene.depth == lib.D3DFMT_D24S8 and hal.depth is not None else 0)
     cov = coverage_scene(scene)
     hal_cov = render(cov, lib.D3DDEVTYPE_HAL, generic)
     ref_cov = render(cov, lib.D3DDEVTYPE_REF)

@@ -141,8 +141,11 @@ class FragmentQueue:
         many are inside the raster rectangle — the ones that reach the depth test."""
         x0, y0, x1, y1 = self.state.rect
         inside = (frags.x >= x0) & (frags.x < x1) & (frags.y >= y0) & (frags.y < y1)
+        if frags.ccw is None:
+            frags.ccw = np.zeros(len(frags.x), bool)
         if not inside.all():
-            frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside])
+            frags = type(frags)(frags.x[inside], frags.y[inside], frags.z[inside], frags.vary[inside],
+                                frags.ccw[inside])
         if len(frags):
             self.parts.append(frags)
             self.held += len(frags)
@@ -158,6 +161,7 @@ class FragmentQueue:
         y = np.concatenate([f.y for f in self.parts])
         z = np.concatenate([f.z for f in self.parts])
         vary = np.concatenate([np.asarray(f.vary) for f in self.parts])
+        ccw = np.concatenate([f.ccw for f in self.parts])
         self.parts, self.held = [], 0
         if getattr(self.shader, "ps", None) is not None:
             # the pixel shader on every fragment, then the tests (R24: killed fragments write
@@ -168,7 +172,7 @@ class FragmentQueue:
                 z = depth
             keep = ~killed
             if not keep.all():
-                x, y, z, color = x[keep], y[keep], z[keep], color[keep]
+                x, y, z, color, ccw = x[keep], y[keep], z[keep], color[keep], ccw[keep]
             if not len(x):
                 return
         else:
@@ -183,7 +187,7 @@ class FragmentQueue:
         layer[order] = np.arange(len(order)) - group_start
         for k in range(int(layer.max()) + 1):
             m = layer == k
-            apply_fragments(self.state, self.target, x[m], y[m], z[m], color[m])
+            apply_fragments(self.state, self.target, x[m], y[m], z[m], color[m], ccw[m])
 
 
 def fragment_colors(state, shader, vary):
@@ -196,7 +200,51 @@ def fragment_colors(state, shader, vary):
     return color
 
 
-def apply_fragments(state, target, x, y, z, color):
+def stencil_op(op, s, ref):
+    """A D3DSTENCILOP on 8-bit stencil values s (uint32 array); unknown operations keep s."""
+    if op == lib.D3DSTENCILOP_ZERO:
+        return np.zeros_like(s)
+    if op == lib.D3DSTENCILOP_REPLACE:
+        return np.full_like(s, ref)
+    if op == lib.D3DSTENCILOP_INCRSAT:
+        return np.minimum(s + 1, 0xFF)
+    if op == lib.D3DSTENCILOP_DECRSAT:
+        return np.where(s > 0, s - 1, 0).astype(s.dtype)
+    if op == lib.D3DSTENCILOP_INVERT:
+        return ~s & 0xFF
+    if op == lib.D3DSTENCILOP_INCR:
+        return (s + 1) & 0xFF
+    if op == lib.D3DSTENCILOP_DECR:
+        return (s + 0xFF) & 0xFF
+    return s                                                # KEEP
+
+
+def stencil_stage(state, target, x, y, ccw, alive, zpass):
+    """The stencil test and operations (docs/behaviour.md §2.10) for the fragments the alpha
+    test kept (alive): writes the new stencil values and returns which fragments pass both the
+    stencil and the depth test."""
+    stored = target.depth[y, x].astype(np.uint32)
+    s = stored & np.uint32(0xFF)
+    new = s.copy()
+    passed = np.zeros(len(x), bool)
+    ref, mask, wmask = np.uint32(state.stencil_ref), np.uint32(state.stencil_mask), np.uint32(state.stencil_wmask)
+    for face, on in ((0, ~ccw), (1, ccw)):
+        f = state.stencil_faces[face if state.two_sided else 0]
+        sel = alive & on
+        if not sel.any():
+            continue
+        func, fail, zfail, pas = f
+        spass = compare(func, ref & mask, s & mask)
+        for op, which in ((fail, sel & ~spass), (zfail, sel & spass & ~zpass), (pas, sel & spass & zpass)):
+            if which.any():
+                new[which] = stencil_op(op, s[which], ref)
+        passed |= sel & spass & zpass
+    new = (new & wmask) | (s & ~wmask)
+    target.depth[y, x] = (stored & np.uint32(0xFFFFFF00)) | new
+    return passed
+
+
+def apply_fragments(state, target, x, y, z, color, ccw=None):
     """Steps 2 to 6 for fragments at distinct pixels (x, y) with depth z and colour (m, 4)."""
     # 2. depth test
     keep = np.ones(len(x), bool)
@@ -208,16 +256,22 @@ def apply_fragments(state, target, x, y, z, color):
         stored = stored.astype(np.float32 if state.depth_bits == 0 else np.uint64)
         keep &= compare(state.zfunc, d, stored)
 
-    # 3. alpha test
+    # 3. alpha test (before the stencil and depth tests take effect, as in D3D9)
+    alive = np.ones(len(x), bool)
     if state.alphatest:
         a8 = np.rint(sat(color[:, 3]) * 255.0)          # numpy rint rounds half to even
-        keep &= compare(state.alphafunc, a8, float(state.alpharef))
+        alive = compare(state.alphafunc, a8, float(state.alpharef))
+    if state.stencil:
+        keep = stencil_stage(state, target, x, y, ccw if ccw is not None else np.zeros(len(x), bool),
+                             alive, keep)
+    else:
+        keep &= alive
 
     if not keep.any():
         return
     x, y, color = x[keep], y[keep], color[keep]
 
-    # 4. depth write
+    # 4. depth write (the stencil byte of D24S8 as the stencil stage left it)
     if state.zwrite:
         d = d[keep]
         if state.depth_bits == 24:

@@ -81,12 +81,14 @@ class ScreenVertex:
 
 class Fragments:
     """Pixels produced by primitives, in primitive order (each primitive's pixels distinct):
-    x, y (int64), depth z (float64) and the interpolated varyings (m, k)."""
+    x, y (int64), depth z (float64), the interpolated varyings (m, k) and, for triangles,
+    whether each fragment's triangle is counter-clockwise on screen (ccw, bool; None: all
+    clockwise, as lines and points are - two-sided stencil reads it)."""
 
-    __slots__ = ("x", "y", "z", "vary")
+    __slots__ = ("x", "y", "z", "vary", "ccw")
 
-    def __init__(self, x, y, z, vary):
-        self.x, self.y, self.z, self.vary = x, y, z, vary
+    def __init__(self, x, y, z, vary, ccw=None):
+        self.x, self.y, self.z, self.vary, self.ccw = x, y, z, vary, ccw
 
     def __len__(self):
         return len(self.x)
@@ -176,8 +178,10 @@ def triangle_fragments(state, batch):
     X = np.array([[snap(p.sx) for p in c] for c in batch.corners], np.int64)
     Y = np.array([[snap(p.sy) for p in c] for c in batch.corners], np.int64)
     corners = [list(c) for c in batch.corners]
+    ccw = np.zeros(len(corners), bool)
     for t, c in enumerate(corners):                  # walk every triangle clockwise
         if (X[t, 1] - X[t, 0]) * (Y[t, 2] - Y[t, 0]) - (X[t, 2] - X[t, 0]) * (Y[t, 1] - Y[t, 0]) < 0:
+            ccw[t] = True
             corners[t] = [c[0], c[2], c[1]]
             X[t] = X[t, [0, 2, 1]]
             Y[t] = Y[t, [0, 2, 1]]
@@ -195,7 +199,7 @@ def triangle_fragments(state, batch):
             if batch.flat:
                 cols = batch.columns
                 vary[:, cols] = np.stack(batch.provoking)[tri][:, cols]
-    return Fragments(i, j, z, vary), int(boxed.sum())
+    return Fragments(i, j, z, vary, ccw[tri]), int(boxed.sum())
 
 
 def line_fragments(state, a, b, flat_vary=None):

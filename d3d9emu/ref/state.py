@@ -168,6 +168,17 @@ class DrawState:
         self.ztest = rs[lib.D3DRS_ZENABLE] != lib.D3DZB_FALSE and depth is not None
         self.zwrite = self.ztest and rs[lib.D3DRS_ZWRITEENABLE] != 0
         self.zfunc = rs[lib.D3DRS_ZFUNC]
+        # stencil (docs/behaviour.md §2.10): D24S8 is the format with a stencil
+        self.stencil = rs[lib.D3DRS_STENCILENABLE] != 0 and depth is not None and depth.format == lib.D3DFMT_D24S8
+        self.two_sided = rs[lib.D3DRS_TWOSIDEDSTENCILMODE] != 0
+        self.stencil_ref = rs[lib.D3DRS_STENCILREF] & 0xFF
+        self.stencil_mask = rs[lib.D3DRS_STENCILMASK] & 0xFF
+        self.stencil_wmask = rs[lib.D3DRS_STENCILWRITEMASK] & 0xFF
+        # (func, fail, zfail, pass) for clockwise triangles, then counter-clockwise ones
+        self.stencil_faces = ((rs[lib.D3DRS_STENCILFUNC], rs[lib.D3DRS_STENCILFAIL],
+                               rs[lib.D3DRS_STENCILZFAIL], rs[lib.D3DRS_STENCILPASS]),
+                              (rs[lib.D3DRS_CCW_STENCILFUNC], rs[lib.D3DRS_CCW_STENCILFAIL],
+                               rs[lib.D3DRS_CCW_STENCILZFAIL], rs[lib.D3DRS_CCW_STENCILPASS]))
         self.alphatest = rs[lib.D3DRS_ALPHATESTENABLE] != 0
         self.alphafunc = rs[lib.D3DRS_ALPHAFUNC]
         self.alpharef = rs[lib.D3DRS_ALPHAREF] & 0xFF

@@ -4,7 +4,8 @@ import os
 import re
 
 CSRC = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "csrc")
-STAGES = ["fetch.c", "vertex.c", "light.c", "clip.c", "setup.c", "fragment.c", "fragment_avx512.c", "lines.c"]
+STAGES = ["fetch.c", "vertex.c", "light.c", "clip.c", "setup.c", "fragment.c", "fragment_avx512.c", "stencil.c",
+          "lines.c"]
 STAGE_HEADERS = {"internal.h", "pixel.h", "d3d9emu.h", "d3d9types.h"}
 
 
