@@ -91,6 +91,16 @@ def test_captured_samples_replay_exactly(name):
     assert (render(scene, D3DDEVTYPE_REF).rgba == render_sample(name, "--ref")).all()
 
 
+# Samples with a documented float32 / float64 difference: (largest error, most differing pixels, why)
+SAMPLE_LIMITS = {
+    # The light (0.707, -0.707, 0.707) is exactly diagonal, and a reflected teapot vertex with a
+    # normal (a, 0, -a) is exactly perpendicular to it: N.L is 0 in float64 (REF: no specular) and
+    # rounds to a few 1e-8 in float32 (HAL: the specular term, 0.084, switches on) - the N.L > 0
+    # rule's edge, like the light_range_rounding hard case. 12 pixels of the reflection.
+    "stencil_mirror": (24, 40, "N.L exactly 0 at a reflected teapot vertex: float32 rounds it above 0"),
+}
+
+
 @pytest.mark.parametrize("name", sample_names())
 def test_samples_hal_against_ref(name):
     scene = captured(name)
@@ -98,6 +108,10 @@ def test_samples_hal_against_ref(name):
         pytest.skip(SHADERS_REF_ONLY)
     c = compare_scene(scene)
     assert c.covered_pixels > 0 and c.coverage_mismatches == 0 and not c.counter_mismatches
+    if name in SAMPLE_LIMITS:
+        worst, pixels, _ = SAMPLE_LIMITS[name]
+        assert c.max_channel_error <= worst and c.differing_share * scene.width * scene.height <= pixels
+        return
     assert c.max_channel_error <= 1 and c.differing_share <= compare.MAX_DIFFERING
 
 

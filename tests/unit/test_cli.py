@@ -40,8 +40,8 @@ def test_list_names_every_sample(capsys):
     out = capsys.readouterr().out
     assert samples.names() == ["ambient_diffuse_demo", "color_cube", "color_triangle", "colored_cube_demo",
                                "colored_waves_demo", "diffuse_demo", "directional_light", "lit_pyramid", "phong_demo",
-                               "point_light", "point_light_demo", "point_light_grid", "specular_demo", "spot_light",
-                               "spot_light_demo"]
+                               "planar_shadow", "point_light", "point_light_demo", "point_light_grid", "specular_demo",
+                               "spot_light", "spot_light_demo", "stencil_mirror"]
     for n in samples.names():
         assert n in out
     assert "Point Light (Luna, Introduction to 3D Game Programming with DirectX 9.0, chapter 5, pointLight.cpp)" in out
