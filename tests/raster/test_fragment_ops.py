@@ -187,3 +187,65 @@ def test_gouraud_line_colours_interpolate(make_device):
     draw_tl(dev, D3DPT_LINELIST, tl_vertices([(0, 1), (16, 1)], [0xFF000000, 0xFFFF0000]))
     row = frame(dev)[1, :, 0].astype(int)
     assert abs(row[8] - 128) <= 2 and row[1] < row[8] < row[15]
+
+
+def _factor(f, s, d, k):
+    """One D3DBLEND factor (r, g, b, a) by the table of docs/behaviour.md §2.6, in float64."""
+    one = (1.0,) * 4
+    return {D3DBLEND_ZERO: (0.0,) * 4, D3DBLEND_ONE: one, D3DBLEND_SRCCOLOR: s,
+            D3DBLEND_INVSRCCOLOR: tuple(1 - v for v in s), D3DBLEND_SRCALPHA: (s[3],) * 4,
+            D3DBLEND_INVSRCALPHA: (1 - s[3],) * 4, D3DBLEND_DESTALPHA: (d[3],) * 4,
+            D3DBLEND_INVDESTALPHA: (1 - d[3],) * 4, D3DBLEND_DESTCOLOR: d,
+            D3DBLEND_INVDESTCOLOR: tuple(1 - v for v in d),
+            D3DBLEND_SRCALPHASAT: (min(s[3], 1 - d[3]),) * 3 + (1.0,),
+            D3DBLEND_BLENDFACTOR: k, D3DBLEND_INVBLENDFACTOR: tuple(1 - v for v in k)}[f]
+
+
+FACTORS = [D3DBLEND_ZERO, D3DBLEND_ONE, D3DBLEND_SRCCOLOR, D3DBLEND_INVSRCCOLOR, D3DBLEND_SRCALPHA,
+           D3DBLEND_INVSRCALPHA, D3DBLEND_DESTALPHA, D3DBLEND_INVDESTALPHA, D3DBLEND_DESTCOLOR,
+           D3DBLEND_INVDESTCOLOR, D3DBLEND_SRCALPHASAT, D3DBLEND_BLENDFACTOR, D3DBLEND_INVBLENDFACTOR]
+
+
+def _unit(c):
+    return ((c >> 16 & 255) / 255, (c >> 8 & 255) / 255, (c & 255) / 255, (c >> 24) / 255)
+
+
+@pytest.mark.parametrize("factor", FACTORS)
+@pytest.mark.parametrize("side", ["src", "dest"])
+def test_every_blend_factor(factor, side, make_device):
+    """Each D3DBLEND as the source factor (destination ONE) and as the destination factor
+    (source ONE), with separate alpha factors, against the table worked out in float64; the
+    A8R8G8B8 target holds a destination alpha."""
+    dst_c, src_c, k_c = 0x60306090, 0x90C04020, 0x40A0C060
+    dev = make_device(8, 8, D3DFMT_A8R8G8B8)
+    clear(dev, dst_c)
+    dev.SetRenderState(D3DRS_ALPHABLENDENABLE, TRUE)
+    dev.SetRenderState(D3DRS_SRCBLEND, factor if side == "src" else D3DBLEND_ONE)
+    dev.SetRenderState(D3DRS_DESTBLEND, factor if side == "dest" else D3DBLEND_ONE)
+    dev.SetRenderState(D3DRS_SEPARATEALPHABLENDENABLE, TRUE)
+    dev.SetRenderState(D3DRS_SRCBLENDALPHA, D3DBLEND_SRCALPHA)
+    dev.SetRenderState(D3DRS_DESTBLENDALPHA, D3DBLEND_ZERO)
+    dev.SetRenderState(D3DRS_BLENDFACTOR, k_c)
+    fullscreen(dev, src_c)
+    s, d, k = _unit(src_c), _unit(dst_c), _unit(k_c)
+    fs = _factor(factor if side == "src" else D3DBLEND_ONE, s, d, k)
+    fd = _factor(factor if side == "dest" else D3DBLEND_ONE, s, d, k)
+    want = [blend_expect(s[i], d[i], fs[i], fd[i]) for i in range(3)] + [blend_expect(s[3], d[3], s[3], 0.0)]
+    got = pixel(dev)
+    assert max(abs(g - w) for g, w in zip(got, want)) <= 1, (got, want)
+
+
+@pytest.mark.parametrize("legacy,fs_fd", [(D3DBLEND_BOTHSRCALPHA, (D3DBLEND_SRCALPHA, D3DBLEND_INVSRCALPHA)),
+                                          (D3DBLEND_BOTHINVSRCALPHA, (D3DBLEND_INVSRCALPHA, D3DBLEND_SRCALPHA))])
+def test_legacy_both_factors_override_destblend(legacy, fs_fd, make_device):
+    dst_c, src_c = 0xFF3060C0, 0x60C04020
+    dev = make_device(8, 8)
+    clear(dev, dst_c)
+    dev.SetRenderState(D3DRS_ALPHABLENDENABLE, TRUE)
+    dev.SetRenderState(D3DRS_SRCBLEND, legacy)
+    dev.SetRenderState(D3DRS_DESTBLEND, D3DBLEND_ZERO)       # overridden
+    fullscreen(dev, src_c)
+    s, d = _unit(src_c), _unit(dst_c)
+    fs, fd = (_factor(f, s, d, (1,) * 4) for f in fs_fd)
+    want = [blend_expect(s[i], d[i], fs[i], fd[i]) for i in range(3)]
+    assert max(abs(g - w) for g, w in zip(pixel(dev)[:3], want)) <= 1
