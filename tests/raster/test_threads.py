@@ -117,9 +117,23 @@ def wireframe_and_points(dev):
     many_triangles(dev)
 
 
+def stencil_triangles(dev):
+    # two-sided stencil counting overlaps (INCR clockwise, DECR counter-clockwise): each
+    # stencil byte must have one writer, in primitive order, like the colour
+    dev.SetRenderState(D3DRS_STENCILENABLE, TRUE)
+    dev.SetRenderState(D3DRS_TWOSIDEDSTENCILMODE, TRUE)
+    dev.SetRenderState(D3DRS_STENCILPASS, D3DSTENCILOP_INCR)
+    dev.SetRenderState(D3DRS_STENCILZFAIL, D3DSTENCILOP_INVERT)
+    dev.SetRenderState(D3DRS_CCW_STENCILPASS, D3DSTENCILOP_DECR)
+    dev.SetRenderState(D3DRS_CCW_STENCILFUNC, D3DCMP_ALWAYS)
+    many_triangles(dev)
+    dev.SetRenderState(D3DRS_CULLMODE, D3DCULL_NONE)
+    many_triangles(dev)
+
+
 # scene: whether its shared draws have each thread transform its own triangles' vertices
 SCENES = {big_quads: False, many_triangles: True, lit_grid: True, shuffled_grid: False, strip_grid: True,
-          wireframe_and_points: True}
+          wireframe_and_points: True, stencil_triangles: True}
 
 
 @pytest.mark.parametrize("scene", list(SCENES), ids=[f.__name__ for f in SCENES])
