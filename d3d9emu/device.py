@@ -30,7 +30,7 @@ from .shader.objects import IDirect3DPixelShader9, IDirect3DVertexShader9, Shade
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
 from .types import (D3DDECL_END, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS, D3DRECT,
                     D3DVIEWPORT9, RECT)
-from .vertexdecl import IDirect3DVertexDeclaration9, elements_from_fvf
+from .vertexdecl import FVFDeclaration, IDirect3DVertexDeclaration9, elements_from_fvf
 
 D3D_OK = lib.D3D_OK
 _U32 = 0xFFFFFFFF
@@ -817,7 +817,7 @@ class IDirect3DDevice9(Unknown):
 
         decl = self._fvf_decls.get(FVF)
         if decl is None:
-            decl = IDirect3DVertexDeclaration9(self, elements_from_fvf(FVF) + [_decl_end()])
+            decl = FVFDeclaration(self, elements_from_fvf(FVF) + [_decl_end()])
             self._fvf_decls[FVF] = decl
         self._set_decl(decl, FVF)
         return D3D_OK

@@ -215,3 +215,28 @@ class IDirect3DVertexDeclaration9(Unknown):
         self._check_alive()
         self._device.AddRef()
         return self._device
+
+
+class FVFDeclaration(IDirect3DVertexDeclaration9):
+    """The declaration SetFVF makes for an FVF code. The device keeps it (one per code, shared
+    by every SetFVF of that code) through a private reference that its public count does not
+    show: on Windows, three GetVertexDeclaration calls for the same FVF give a count of 3, and
+    an FVF declaration that is no longer set keeps the count its callers gave it (Wine device.c
+    test_fvf_decl_management). Its count may fall to 0 and it stays valid."""
+
+    def __init__(self, device, elements):
+        super().__init__(device, elements)
+        self._refs = 0
+
+    @property
+    def released(self):
+        return False
+
+    def _check_alive(self):
+        pass
+
+    def Release(self):
+        if self._refs == 0:
+            raise invalid_call("Release of an IDirect3DVertexDeclaration9 that holds no references")
+        self._refs -= 1
+        return self._refs

@@ -276,14 +276,31 @@ def test_setfvf_0_leaves_the_declaration(device):
     assert device.GetFVF() == D3DFVF_XYZ | D3DFVF_DIFFUSE
 
 
-def test_fvf_declaration_holds_its_own_reference(device):
-    """The declaration SetFVF makes belongs to the device: GetVertexDeclaration hands out a
-    reference of its own, and releasing that leaves the device's intact."""
-    device.SetFVF(D3DFVF_XYZ)
-    decl = device.GetVertexDeclaration()
-    assert decl.AddRef() == 3 and decl.Release() == 2
-    assert decl.Release() == 1
-    device.SetFVF(D3DFVF_XYZ | D3DFVF_DIFFUSE)
-    device.SetFVF(D3DFVF_XYZ)                                # the cached one again, alive
-    again = device.GetVertexDeclaration()
-    assert again is decl and again.Release() == 1
+def test_fvf_decl_management_refcounts(device):
+    """Wine device.c test_fvf_decl_management, with its Windows counts: the declaration an FVF
+    converts to is shared by every SetFVF of that code, and the device's own reference to it
+    does not show in the count."""
+    device.SetVertexDeclaration(None)
+    device.SetFVF(D3DFVF_XYZRHW)
+    d1 = device.GetVertexDeclaration()
+    d2 = device.GetVertexDeclaration()
+    assert d2 is d1
+    assert [(e.Usage, e.Type) for e in d1.GetDeclaration()[:-1]] == [(D3DDECLUSAGE_POSITIONT, D3DDECLTYPE_FLOAT4)]
+    device.SetFVF(D3DFVF_NORMAL)
+    d3 = device.GetVertexDeclaration()
+    assert d3 is not d1
+    assert [(e.Usage, e.Type) for e in d3.GetDeclaration()[:-1]] == [(D3DDECLUSAGE_NORMAL, D3DDECLTYPE_FLOAT3)]
+    device.SetFVF(D3DFVF_XYZRHW)
+    d4 = device.GetVertexDeclaration()
+    assert d4 is d1
+
+    def count(obj):
+        obj.AddRef()
+        return obj.Release()
+    assert (count(d1), count(d3)) == (3, 1)
+    assert [d.Release() for d in (d4, d3, d2, d1)] == [2, 0, 1, 0]
+    # the device still draws with it after its callers let go
+    device.SetFVF(D3DFVF_XYZRHW | D3DFVF_DIFFUSE)
+    assert draw_tl(device, D3DPT_TRIANGLELIST, tl_vertices([(0, 0), (8, 0), (0, 8)])) == D3D_OK
+    device.SetFVF(D3DFVF_XYZRHW)
+    assert device.GetVertexDeclaration() is d1 and count(d1) == 1
