@@ -92,6 +92,9 @@ class IDirect3DSurface9(Unknown):
         """-> D3DLOCKED_RECT with Pitch and pBits, a writable uint8 (rows, bytes) view starting
         at the rectangle's top-left pixel. A surface cannot be locked twice (Wine)."""
         self._check_alive()
+        from ._args import null, structure
+        from .types import RECT
+        pRect = structure(pRect, RECT, "pRect", allow_null=True) if null(pRect) is not None else None
         if self._locked:
             raise invalid_call("LockRect of a surface that is already locked")
         dev = self._device
@@ -149,8 +152,13 @@ class IDirect3DSurface9(Unknown):
             # shuffle took 3.5 ms at 800x600, a whole point_light frame)
             out = np.empty((self.height, self.width, 4), np.uint8)
             ctx = getattr(self._device, "_ctx", ffi.NULL)
-            lib.d3d9emu_read_rgba(ctx, self._cptr, self.pitch, self.width, self.height, f,
-                                  ffi.from_buffer(out))
+            lock = getattr(self._device, "_lock", None)
+            if lock is None:
+                lib.d3d9emu_read_rgba(ctx, self._cptr, self.pitch, self.width, self.height, f, ffi.from_buffer(out))
+            else:
+                with lock:         # the device's worker and scratch are one thread's at a time
+                    lib.d3d9emu_read_rgba(ctx, self._cptr, self.pitch, self.width, self.height, f,
+                                          ffi.from_buffer(out))
             return out
         px = self.pixels()
         if f == lib.D3DFMT_R5G6B5:
@@ -188,9 +196,12 @@ class IDirect3DSurface9(Unknown):
         raise invalid_call("to_depth of a %s surface: not a depth format" % format_name(f))
 
     def _repr_png_(self):
+        """Jupyter's rich display: the surface as a display shows it - opaque, whatever its
+        alpha (a frame cleared to 0x00000000 is black, not transparent). ``to_rgba()`` and
+        D3DXSaveSurfaceToFile keep the alpha channel, as D3DX does."""
         from PIL import Image
         buf = io.BytesIO()
-        Image.fromarray(self.to_rgba(), "RGBA").save(buf, "PNG")
+        Image.fromarray(np.ascontiguousarray(self.to_rgba()[:, :, :3]), "RGB").save(buf, "PNG")
         return buf.getvalue()
 
 

@@ -26,6 +26,7 @@ import math as _m
 import numbers
 import operator
 import struct
+import sys
 
 import numpy as np
 
@@ -33,10 +34,23 @@ from ..constants import D3DCOLOR_XRGB
 from ..types import (D3DCOLORVALUE, D3DMATRIX, D3DVECTOR, D3DXPLANE_BASE, D3DXQUATERNION_BASE,
                      D3DXVECTOR2_BASE, D3DXVECTOR4_BASE)
 
-_sqrt = _m.sqrt
-_sin = _m.sin
-_cos = _m.cos
-_tan = _m.tan
+def _ieee(fn):
+    """A math function with C's answers where Python raises: sin(inf) and sqrt(-1) are NaN."""
+    def call(x):
+        try:
+            return fn(x)
+        except ValueError:
+            return _m.nan
+        except OverflowError:
+            return _m.inf
+    call.__name__ = fn.__name__
+    return call
+
+
+_sqrt = _ieee(_m.sqrt)
+_sin = _ieee(_m.sin)
+_cos = _ieee(_m.cos)
+_tan = _ieee(_m.tan)
 _INF = _m.inf
 _NAN = _m.nan
 _copysign = _m.copysign
@@ -52,12 +66,31 @@ _IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.
 # ---------------------------------------------------------------------------------------------
 # float32 and C-division helpers
 
+def _bad_arg(value, what):
+    """The TypeError for an argument of the wrong type, naming the D3DX function and the
+    parameter: the parameter is the caller's local bound to ``value`` (found only on this
+    error path, so the success path costs nothing)."""
+    frame = sys._getframe(1)
+    for _ in range(4):
+        if frame is None:
+            break
+        code = frame.f_code
+        if code.co_name.startswith("D3DX") or code.co_name in ("_new", "_set", "__init__"):
+            for name in code.co_varnames[:code.co_argcount]:
+                if frame.f_locals.get(name, _bad_arg) is value:
+                    return TypeError("%s: %s must be %s, not %s" % (code.co_name, name, what, type(value).__name__))
+        frame = frame.f_back
+    return TypeError("expected %s, not %s" % (what, type(value).__name__))
+
+
 def _f32(x):
     """x rounded to float32 (what a FLOAT parameter or return value holds)."""
     try:
         return _F1.unpack(_F1.pack(x))[0]
     except OverflowError:  # beyond FLT_MAX: C rounds to infinity
         return _copysign(_INF, x)
+    except struct.error:
+        raise _bad_arg(x, "a number (FLOAT)") from None
 
 
 def _div(a, b):
@@ -83,8 +116,9 @@ def _pack(S, obj, vals):
         arr = (ctypes.c_float * len(vals)).from_buffer(obj)
         for i, v in enumerate(vals):
             arr[i] = v
-    except struct.error as e:
-        raise TypeError("components must be numbers (%s)" % e) from None
+    except struct.error:
+        bad = next((v for v in vals if not isinstance(v, numbers.Real)), None)
+        raise _bad_arg(bad, "a number (FLOAT)") from None
 
 
 def _null(p):
@@ -125,49 +159,67 @@ def _xy(v):
     try:
         return v.x, v.y
     except AttributeError:
-        x, y = v
-        return float(x), float(y)
+        try:
+            x, y = v
+            return float(x), float(y)
+        except (TypeError, ValueError):
+            raise _bad_arg(v, "a D3DXVECTOR2 or 2 numbers") from None
 
 
 def _xyz(v):
     try:
         return v.x, v.y, v.z
     except AttributeError:
-        x, y, z = v
-        return float(x), float(y), float(z)
+        try:
+            x, y, z = v
+            return float(x), float(y), float(z)
+        except (TypeError, ValueError):
+            raise _bad_arg(v, "a D3DXVECTOR3 or 3 numbers") from None
 
 
 def _xyzw(v):
     try:
         return v.x, v.y, v.z, v.w
     except AttributeError:
-        x, y, z, w = v
-        return float(x), float(y), float(z), float(w)
+        try:
+            x, y, z, w = v
+            return float(x), float(y), float(z), float(w)
+        except (TypeError, ValueError):
+            raise _bad_arg(v, "a D3DXVECTOR4/D3DXQUATERNION or 4 numbers") from None
 
 
 def _rgba(c):
     try:
         return c.r, c.g, c.b, c.a
     except AttributeError:
-        r, g, b, a = c
-        return float(r), float(g), float(b), float(a)
+        try:
+            r, g, b, a = c
+            return float(r), float(g), float(b), float(a)
+        except (TypeError, ValueError):
+            raise _bad_arg(c, "a D3DXCOLOR or 4 numbers") from None
 
 
 def _abcd(p):
     try:
         return p.a, p.b, p.c, p.d
     except AttributeError:
-        a, b, c, d = p
-        return float(a), float(b), float(c), float(d)
+        try:
+            a, b, c, d = p
+            return float(a), float(b), float(c), float(d)
+        except (TypeError, ValueError):
+            raise _bad_arg(p, "a D3DXPLANE or 4 numbers") from None
 
 
 def _m16(M):
     """The 16 floats of a matrix, row by row (a D3DMATRIX, or a (4,4)/(16,) array-like)."""
     if isinstance(M, D3DMATRIX):
         return _F16.unpack_from(M)
-    a = np.asarray(M, dtype=np.float32)
+    try:
+        a = np.asarray(M, dtype=np.float32)
+    except (TypeError, ValueError):
+        raise _bad_arg(M, "a D3DXMATRIX or 16 numbers") from None
     if a.size != 16:
-        raise TypeError("expected a D3DXMATRIX, got %s" % type(M).__name__)
+        raise _bad_arg(M, "a D3DXMATRIX or 16 numbers")
     return tuple(a.reshape(16).tolist())
 
 
@@ -179,9 +231,12 @@ def _m16(M):
 # function, generated from one template rather than typed out six times.
 _WRITER_TEMPLATE = """
 def writer(out, {args}):
-    if out is None:
+    if out is None or (type(out) is int and out == 0):
         out = {cls}.__new__({cls})
+    try:
 {stores}
+    except (AttributeError, TypeError):
+        raise _bad_arg(out, "a {cls} or None") from None
     return out
 """
 
@@ -190,7 +245,7 @@ def _writer(cls_name, fields):
     """The writer function of a D3DX value class (named, so it is looked up when called: the
     classes are defined below) with the given field names."""
     src = _WRITER_TEMPLATE.format(cls=cls_name, args=", ".join(fields),
-                                  stores="\n".join("    out.%s = %s" % (f, f) for f in fields))
+                                  stores="\n".join("        out.%s = %s" % (f, f) for f in fields))
     ns = {}
     exec(compile(src, "<d3dx writer %s>" % cls_name, "exec"), globals(), ns)
     return ns["writer"]
@@ -205,10 +260,10 @@ _outp = _writer("D3DXPLANE", ("a", "b", "c", "d"))
 
 
 def _outm(out, vals):
-    if out is None:
+    if out is None or (type(out) is int and out == 0):
         out = D3DXMATRIX.__new__(D3DXMATRIX)
     elif not isinstance(out, D3DMATRIX):
-        raise TypeError("pOut must be a D3DXMATRIX or None, not %s" % type(out).__name__)
+        raise _bad_arg(out, "a D3DXMATRIX or None")
     _pack(_F16, out, vals)
     return out
 
@@ -683,11 +738,11 @@ D3DXCOLOR_XRGB = D3DCOLOR_XRGB
 
 
 def D3DXToRadian(degree):
-    return _f32(degree * _DEG2RAD)
+    return _f32(_f32(degree) * _DEG2RAD)
 
 
 def D3DXToDegree(radian):
-    return _f32(radian * _RAD2DEG)
+    return _f32(_f32(radian) * _RAD2DEG)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1179,7 +1234,11 @@ def D3DXMatrixInverse(pOut, pDeterminant, pM):
         if isinstance(pDeterminant, ctypes._SimpleCData):
             pDeterminant.value = det
         else:
-            pDeterminant[0] = det
+            try:
+                pDeterminant[0] = det
+            except (TypeError, IndexError, ValueError):
+                raise TypeError("D3DXMatrixInverse: pDeterminant must be None, a c_float or a one-element "
+                                "list/array, not %s" % type(pDeterminant).__name__) from None
     return _outm(pOut, inv)
 
 

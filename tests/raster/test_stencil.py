@@ -180,3 +180,37 @@ def test_stencil_on_lines(make_device):
     draw_tl(dev, D3DPT_LINELIST, tl_vertices([(0, 2), (W, 2)]))
     s = stencil(dev)
     assert (s[2] == 1).all() and s.sum() == W                # lines take the clockwise states
+
+
+def _ps(dev, text):
+    buf, _ = D3DXAssembleShader(text, len(text), None, None, 0)
+    return dev.CreatePixelShader(buf)
+
+
+@pytest.mark.parametrize("odepth", [False, True])
+def test_stencil_with_a_pixel_shader(odepth, make_device):
+    """A pixel-shader draw takes the same stencil test and operations (after the alpha test,
+    with the depth test's result), two-sided, with and without oDepth."""
+    dev = setup(make_device, 0x10)
+    src = "ps_2_0\ndef c0, 1, 0, 0, 0.75\ndef c1, 0.25, 0, 0, 0\nmov oC0, c0\n" + ("mov oDepth, c1.x\n" if odepth else "")
+    dev.SetPixelShader(_ps(dev, src))
+    dev.SetRenderState(D3DRS_TWOSIDEDSTENCILMODE, TRUE)
+    dev.SetRenderState(D3DRS_STENCILPASS, D3DSTENCILOP_INCR)
+    dev.SetRenderState(D3DRS_STENCILZFAIL, D3DSTENCILOP_ZERO)
+    dev.SetRenderState(D3DRS_CCW_STENCILFUNC, D3DCMP_ALWAYS)
+    dev.SetRenderState(D3DRS_CCW_STENCILPASS, D3DSTENCILOP_DECR)
+    quad(dev, z=0.75, x0=0, x1=8)                 # depth 0.75 (or oDepth 0.25) against 0.5
+    quad(dev, z=0.75, x0=8, x1=16, ccw=True)
+    s = stencil(dev)
+    if odepth:                                    # passes: INCR clockwise, DECR counter-clockwise
+        assert (s[:, :8] == 0x11).all() and (s[:, 8:] == 0x0F).all()
+        assert (frame(dev)[:, :, 0] == 255).all()
+    else:                                         # the depth test fails: clockwise ZFAIL ZERO,
+        assert (s[:, :8] == 0).all() and (s[:, 8:] == 0x10).all()   # CCW_STENCILZFAIL is KEEP
+        assert not (frame(dev)[:, :, 0] == 255).any()
+    dev.SetRenderState(D3DRS_ALPHATESTENABLE, TRUE)   # alpha 0.75 fails GREATER 0xF0: no change
+    dev.SetRenderState(D3DRS_ALPHAFUNC, D3DCMP_GREATER)
+    dev.SetRenderState(D3DRS_ALPHAREF, 0xF0)
+    before = stencil(dev)
+    quad(dev, z=0.25)
+    assert (stencil(dev) == before).all()
