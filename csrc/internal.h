@@ -124,8 +124,18 @@ static inline enum depth_class depth_format_class(uint32_t format, double *scale
 }
 
 /* What the fragment stage does, derived from the render states at each draw. */
+/* The stencil function and operations of one face (stencil.c). */
+struct stencil_face {
+    int func, fail, zfail, pass;
+};
+
 struct frag_state {
     int ztest, zwrite, zfunc;
+    /* stencil (stencil.c): STENCILENABLE with a D24S8 surface; sface[1] for counter-clockwise
+     * triangles when two_sided */
+    int stencil, two_sided;
+    uint32_t sref, smask, swmask;
+    struct stencil_face sface[2];
     int dclass;
     double zscale;              /* 2^bits - 1 of the depth format */
     int alphatest, alphafunc, alpharef;
@@ -185,6 +195,7 @@ struct ps_block {
      * primitives left waiting (x0 > x1: none), which alone can share a pixel with its own */
     uint64_t seq;
     int32_t x0, y0, x1, y1;
+    uint8_t ccw[16];             /* the lane's triangle is counter-clockwise (two-sided stencil) */
 };
 
 struct raster;
@@ -218,6 +229,7 @@ struct draw_state {
     float normal_matrix[3][3];
     double vx, vy, vw, vh;       /* viewport */
     float minz, maxz;
+    int pt_zclip;                /* pre-transformed z is clipped to [0, 1] (derive_viewport) */
     double gb_xlo, gb_xhi, gb_ylo, gb_yhi;   /* guard band in NDC */
     int rx0, ry0, rx1, ry1;      /* raster rectangle, half-open */
     int nv;                      /* varyings per vertex */
@@ -264,6 +276,7 @@ struct tri {
     struct edge e[3];
     int col0;
     int persp;                   /* 0 when 1/w is the same at the three vertices */
+    int ccw;                     /* counter-clockwise on screen (two-sided stencil) */
     /* depth: in [0, 1] units (double), and for unorm formats a 64-bit fixed-point walk
      * Z(x, y) = Z + dZx (x - col0) when zint (always, but for degenerate slivers) */
     double rz, dzdx, dzdy;
@@ -418,6 +431,10 @@ void setup_and_raster(struct raster *r, const struct pvert *v[3], const float *v
 /* fragment.c */
 span_fn choose_span(const struct draw_state *d, small_fn *small);
 void fragment_single(struct raster *r, int x, int y, double z, const float *var);
+/* stencil.c: the stencil test and operations on n D24S8 pixels dp for the fragments m[i] != 0
+ * (alpha test passed), with zpass[i] the depth test's result; m[i] becomes whether the fragment
+ * passed both and goes on to be written. */
+void stencil_batch(const struct frag_state *fs, int ccw, uint32_t *dp, int n, uint8_t *m, const uint8_t *zpass);
 
 /* vertex_shader.c */
 void shader_vertices(struct raster *r, struct scratch *vs, uint32_t k0, uint32_t k1);

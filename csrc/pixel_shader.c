@@ -89,23 +89,31 @@ void shader_flush(struct raster *r)
         uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
         uint32_t zq = b->zq[l];
         float zf = b->zf[l];
-        if (oz && fs->ztest) {
-            /* the depth test after the shader, on oDepth */
+        uint8_t zpass = 1;
+        if (fs->ztest && (oz || fs->stencil)) {
+            /* the depth test after the shader: on oDepth, or with the stencil on (its
+             * operations need the alpha test's and the depth test's results together) */
             int pass;
             if (fs->dclass == DEPTH_32F) {
-                zf = (float)sat_d((double)oz[l]);
+                if (oz) zf = (float)sat_d((double)oz[l]);
                 pass = compare_f(fs->zfunc, zf, ((float *)drow)[x]);
             } else {
-                zq = quantize_depth((double)oz[l], fs->zscale);
+                if (oz) zq = quantize_depth((double)oz[l], fs->zscale);
                 uint32_t stored = fs->dclass == DEPTH_16 ? ((uint16_t *)drow)[x]
                                 : fs->dclass == DEPTH_24 ? ((uint32_t *)drow)[x] >> 8
                                                          : ((uint32_t *)drow)[x];
                 pass = compare(fs->zfunc, zq, stored);
             }
-            if (!pass) continue;
+            if (!pass && !fs->stencil) continue;
+            zpass = (uint8_t)pass;
         }
         float px[4] = {c[0][l], c[1][l], c[2][l], c[3][l]};
         if (fs->alphatest && !alpha_passes(fs, px[3])) continue;
+        if (fs->stencil) {
+            uint8_t keep = 1;
+            stencil_batch(fs, b->ccw[l], (uint32_t *)drow + x, 1, &keep, &zpass);   /* stencil.c */
+            if (!keep) continue;
+        }
         if (fs->zwrite) {
             if (fs->dclass == DEPTH_16) ((uint16_t *)drow)[x] = (uint16_t)zq;
             else if (fs->dclass == DEPTH_24) ((uint32_t *)drow)[x] = (zq << 8) | (((uint32_t *)drow)[x] & 0xffu);
@@ -171,7 +179,8 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
     const struct d3d9emu_target *tg = &d->target;
     const struct d3d9emu_link *L = &d->link;
     struct ps_block *b = &r->blk;
-    const int early = fs->ztest && L->depth < 0, dclass = fs->dclass, zfunc = fs->zfunc;
+    /* early depth, unless the shader writes oDepth or the stencil needs the late order */
+    const int early = fs->ztest && L->depth < 0 && !fs->stencil, dclass = fs->dclass, zfunc = fs->zfunc;
     const int persp = t->persp;
     const uint64_t flat = fs->flat ? d->flat_mask : 0;
     uint8_t *drow = tg->depth ? tg->depth + (size_t)y * tg->depth_pitch : NULL;
@@ -238,11 +247,13 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 m += ok[i];
             }
         } else {
-            /* no depth test, or after the shader on oDepth (shader_flush) */
+            /* no depth test, or after the shader (shader_flush): on oDepth, or on the
+             * interpolated depth when the stencil is on */
+            const int late = fs->ztest && fs->stencil && L->depth < 0;
             for (int i = 0; i < n; i++) {
                 idx[i] = (uint8_t)i;
-                zq[i] = 0;
-                zf[i] = 0.0f;
+                zq[i] = late && dclass != DEPTH_32F ? depth_at(&row, off + i, scale) : 0;
+                zf[i] = late && dclass == DEPTH_32F ? (float)sat_d(row.zrow + row.dzdx * (double)(off + i)) : 0.0f;
             }
             m = n;
         }
@@ -305,6 +316,7 @@ void span_shader(struct raster *r, const struct tri *t, int y, int xl, int xr)
                 b->y[base + p] = y;
                 b->zq[base + p] = zq[i];
                 b->zf[base + p] = zf[i];
+                b->ccw[base + p] = (uint8_t)t->ccw;
             }
             for (uint32_t q = 0; q < npin; q++) {
                 float *dst = regs + (size_t)L->pin[q].reg * LANES + base;
@@ -343,13 +355,14 @@ void shader_fragment(struct raster *r, int x, int y, double z, const float *var)
                                                      : ((uint32_t *)drow)[x];
             pass = compare(fs->zfunc, zq, stored);
         }
-        if (!pass) return;
+        if (!pass && !fs->stencil) return;   /* with the stencil, tested again in shader_flush */
     }
     const int l = b->n;
     b->x[l] = x;
     b->y[l] = y;
     b->zq[l] = zq;
     b->zf[l] = zf;
+    b->ccw[l] = 0;                             /* lines and points: the clockwise stencil */
     fill_lane(r, l, x, y, 1.0f, var);          /* vFace is +1 for lines and points */
     if (++b->n == LANES) shader_flush(r);
 }

@@ -3210,7 +3210,7 @@ class IDirect3DDevice9:
         ...
     @property
     def released(self) -> Any: ...
-    def set_options(self, force_generic: Any = ..., simd: Any = ...) -> Any:
+    def set_options(self, force_generic: Any = ..., simd: Any = ..., strict: Any = ...) -> Any:
         """d3d9emu extension (no D3D9 counterpart).
         
         How the C rasterizer draws, for tests and measurements. ``force_generic=True`` runs
@@ -3218,7 +3218,9 @@ class IDirect3DDevice9:
         (D3D9EMU_FORCE_GENERIC=1 does the same for unmodified programs); ``simd=False`` gives
         the fast paths their portable C loops instead of the AVX-512 ones. None leaves an
         option as it is. Frames are bit-identical either way; the reference device has no
-        fast paths and is not affected."""
+        fast paths and is not affected. ``strict=True``: Windows' rules exactly, and a
+        D3DError for what d3d9emu would otherwise only warn about (d3d9emu.fidelity;
+        D3D9EMU_STRICT=1 sets it for new devices)."""
         ...
     def set_threads(self, n: Any) -> Any:
         """d3d9emu extension (no D3D9 counterpart).
@@ -3538,6 +3540,10 @@ class IDirect3DPixelShader9:
     def released(self) -> Any: ...
     @property
     def version(self) -> Any: ...
+
+class D3D9EmuWarning(Exception):
+    """d3d9emu accepted a call, and the frame may differ from what Windows draws (or Windows
+    would have refused the call): the message says which state or rule, and what d3d9emu did."""
 
 class IDirect3DBaseTexture9:
     """What every texture type shares: levels, LOD, the autogen filter, priority."""

@@ -23,6 +23,7 @@ from ._ffi import ffi, lib
 from .buffers import IDirect3DIndexBuffer9, IDirect3DVertexBuffer9
 from .caps import device_caps, display_mode
 from .d3dx.math import D3DXMATRIX
+from .fidelity import lenient, notice, report, strict_from_environment
 from .hresult import D3DError, invalid_call
 from .ref import RefBackend
 from .resource import Unknown
@@ -33,12 +34,13 @@ from . import texture_groups  # noqa: F401  (registers the texture state-block g
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
 from .types import (D3DDECL_END, D3DLIGHT9, D3DMATERIAL9, D3DMATRIX, D3DPRESENT_PARAMETERS, D3DRECT,
                     D3DVIEWPORT9, RECT)
-from .vertexdecl import IDirect3DVertexDeclaration9, elements_from_fvf
+from .vertexdecl import FVFDeclaration, IDirect3DVertexDeclaration9, elements_from_fvf
 from .vm.stage import HalShader, build_link
 
 D3D_OK = lib.D3D_OK
 _U32 = 0xFFFFFFFF
 _MAX_STRIDE = lib.D3D9EMU_MAX_STREAM_STRIDE
+_MAX_VIEWPORT = 1 << 24  # X + Width, Y + Height (docs/behaviour.md §1.5)
 _MAX_PRIMITIVES = lib.D3D9EMU_MAX_PRIMITIVES
 _ENABLED_LIGHT = 128      # GetLightEnable reports 128, not TRUE (DXVK "weird quirk", docs/behaviour.md §3.7)
 HEADLESS_WIDTH, HEADLESS_HEIGHT = 640, 480
@@ -57,6 +59,18 @@ _MATERIAL_BYTES = ctypes.sizeof(D3DMATERIAL9)
 # the D3D9EMU_RS_* bits of every render-state slot, read once from the table in
 # csrc/render_states.h (0: not a D3DRENDERSTATETYPE value)
 _RS_INFO = tuple(lib.d3d9emu_render_state_info(i) for i in range(lib.D3D9EMU_RENDER_STATE_SLOTS))
+
+
+def _default_render_states():
+    st = ffi.new("struct d3d9emu_state *")
+    lib.d3d9emu_state_reset(st, 0, 1, 1)
+    return tuple(int(v) for v in st.rs)
+
+
+_RS_DEFAULTS = _default_render_states()
+# the states d3d9emu stores but does not emulate (render_states.h: IGNORED)
+_RS_UNMODELLED = frozenset(i for i, info in enumerate(_RS_INFO)
+                           if info and not info & (lib.D3D9EMU_RS_USED | lib.D3D9EMU_RS_NO_EFFECT))
 
 
 def _render_state_info(State):
@@ -149,6 +163,11 @@ def _check_user_array(arr, name, stride, index_size):
                            % (name, arr.shape[-1] * dt.itemsize, arr.shape[-1], dt, stride))
 
 
+class _NoStream(Exception):
+    """A draw's declaration reads a stream with no vertex buffer (Windows draws nothing and
+    returns D3D_OK: Wine device.c test_draw_primitive)."""
+
+
 class _UserStream:
     """Stream-0 memory of an UP draw: stands in for a vertex buffer for one draw."""
     _interface = "user memory"
@@ -206,6 +225,8 @@ class IDirect3DDevice9(Unknown):
             self._backend = None
         self._capture_dir = os.environ.get("D3D9EMU_CAPTURE_DIR") or None
         self.frame_count = 0
+        self._strict = strict_from_environment()    # d3d9emu.fidelity
+        self._reported = set()
         self._shaders = ShaderBindings(flags)
         self._links = {}
         self._linked = False
@@ -254,6 +275,8 @@ class IDirect3DDevice9(Unknown):
         self._bind_render_target(rt)
         self._bind_depth(self._auto_depth)
         self._streams = [None] * lib.D3D9EMU_MAX_STREAMS
+        self._null_streams = {}        # stream -> (offset, stride) set with a NULL buffer
+        self._unmodelled = set()       # IGNORED render states away from their defaults
         self._limit_cache = None
         for i in range(lib.D3D9EMU_MAX_STREAMS):
             self._desc.streams[i].data = ffi.NULL
@@ -447,13 +470,17 @@ class IDirect3DDevice9(Unknown):
             self._finish_draws()           # a shared draw still running keeps its thread count
             self._state.threads = n
 
-    def set_options(self, force_generic=None, simd=None):
+    def set_options(self, force_generic=None, simd=None, strict=None):
         """How the C rasterizer draws, for tests and measurements. ``force_generic=True`` runs
         every draw through the generic span functions instead of the specialised fast paths
         (D3D9EMU_FORCE_GENERIC=1 does the same for unmodified programs); ``simd=False`` gives
         the fast paths their portable C loops instead of the AVX-512 ones. None leaves an
         option as it is. Frames are bit-identical either way; the reference device has no
-        fast paths and is not affected."""
+        fast paths and is not affected. ``strict=True``: Windows' rules exactly, and a
+        D3DError for what d3d9emu would otherwise only warn about (d3d9emu.fidelity;
+        D3D9EMU_STRICT=1 sets it for new devices)."""
+        if strict is not None:
+            self._strict = bool(strict)
         with self._lock:
             self._finish_draws()           # no option changes under a draw still running
             options = self._state.options
@@ -494,7 +521,9 @@ class IDirect3DDevice9(Unknown):
         """Rectangles (x1, y1, x2, y2) a Clear touches: each D3DRECT, intersected with the
         viewport and (SCISSORTESTENABLE) the scissor rectangle (docs/behaviour.md §7.4)."""
         vp = self._state.viewport
-        x0, y0, x1, y1 = vp.X, vp.Y, vp.X + vp.Width, vp.Y + vp.Height
+        rt = self._render_target       # a viewport may be larger than the target (§1.5)
+        x0, y0 = vp.X, vp.Y
+        x1, y1 = min(vp.X + vp.Width, rt.width), min(vp.Y + vp.Height, rt.height)
         if self._rs[lib.D3DRS_SCISSORTESTENABLE]:
             sc = self._state.scissor
             x0, y0, x1, y1 = max(x0, sc.left), max(y0, sc.top), min(x1, sc.right), min(y1, sc.bottom)
@@ -735,7 +764,13 @@ class IDirect3DDevice9(Unknown):
         if isinstance(Value, (float, np.floating)) and not info & lib.D3D9EMU_RS_FLOAT:
             raise TypeError("%s holds a DWORD, not a float (floats are for the float states, such as "
                             "D3DRS_POINTSIZE)" % ffi.string(lib.d3d9emu_render_state_name(State)).decode())
-        self._rs[State] = _dword(Value)
+        v = self._rs[State] = _dword(Value)
+        if State in _RS_UNMODELLED:
+            # reported when a draw relies on it (d3d9emu.fidelity, docs/behaviour.md §14)
+            if v != _RS_DEFAULTS[State]:
+                self._unmodelled.add(State)
+            else:
+                self._unmodelled.discard(State)
         return D3D_OK
 
     def GetRenderState(self, State):
@@ -794,12 +829,14 @@ class IDirect3DDevice9(Unknown):
     def SetViewport(self, pViewport):
         self._check_alive()
         vp = structure(pViewport, D3DVIEWPORT9, "pViewport")
-        rt = self._render_target
         if vp.Width == 0 or vp.Height == 0:
             raise invalid_call("viewport of %dx%d: Width and Height must be positive" % (vp.Width, vp.Height))
-        if vp.X + vp.Width > rt.width or vp.Y + vp.Height > rt.height:
-            raise invalid_call("viewport (%d, %d, %d, %d) does not fit the %dx%d render target"
-                               % (vp.X, vp.Y, vp.Width, vp.Height, rt.width, rt.height))
+        # Larger than the target is accepted and drawn clipped to it, as on Windows (Wine
+        # visual.c test_viewport: 8192x8192 on 640x480; D3D8 refused them). The bound keeps the
+        # rasterizer's int arithmetic exact.
+        if vp.X + vp.Width > _MAX_VIEWPORT or vp.Y + vp.Height > _MAX_VIEWPORT:
+            raise invalid_call("viewport (%d, %d, %d, %d) reaches past %d pixels, d3d9emu's limit"
+                               % (vp.X, vp.Y, vp.Width, vp.Height, _MAX_VIEWPORT))
         ffi.memmove(ffi.addressof(self._state, "viewport"), vp, ctypes.sizeof(vp))
         return D3D_OK
 
@@ -970,11 +1007,11 @@ class IDirect3DDevice9(Unknown):
         self._check_alive()
         FVF = to_dword(FVF, "FVF")
         if FVF == 0:
-            self._set_decl(None, 0)
-            return D3D_OK
+            return D3D_OK      # leaves the declaration (and GetFVF) alone, as Wine d3d9 SetFVF
+
         decl = self._fvf_decls.get(FVF)
         if decl is None:
-            decl = IDirect3DVertexDeclaration9(self, elements_from_fvf(FVF) + [_decl_end()])
+            decl = FVFDeclaration(self, elements_from_fvf(FVF) + [_decl_end()])
             self._fvf_decls[FVF] = decl
         self._set_decl(decl, FVF)
         return D3D_OK
@@ -1014,7 +1051,10 @@ class IDirect3DDevice9(Unknown):
         s = self._desc.streams[n]
         self._limit_cache = None
         if vb is None:
+            # offset and stride are kept as given (DXVK SetStreamSource; GetStreamSource
+            # returns them with the NULL buffer)
             self._streams[n] = None
+            self._null_streams[n] = (int(offset), int(stride))
             s.data = ffi.NULL
             s.stride = s.size = 0
             return
@@ -1031,7 +1071,7 @@ class IDirect3DDevice9(Unknown):
             raise invalid_call("stream %r: streams are 0..15" % (StreamNumber,))
         src = self._streams[StreamNumber]
         if src is None:
-            return None, 0, 0
+            return (None,) + self._null_streams.get(StreamNumber, (0, 0))
         src[0].AddRef()
         return src
 
@@ -1081,8 +1121,7 @@ class IDirect3DDevice9(Unknown):
         for s, end in decl._stream_ends:
             src = self._streams[s]
             if src is None:
-                raise invalid_call("stream %d, read by the vertex declaration, has no vertex buffer "
-                                   "(SetStreamSource)" % s)
+                raise _NoStream(s)
             vb, offset, stride = src
             if vb.released:
                 raise invalid_call("use of a released IDirect3DVertexBuffer9 bound to stream %d" % s)
@@ -1163,8 +1202,13 @@ class IDirect3DDevice9(Unknown):
         """A resource reached a count of zero: forget cached facts that depended on it."""
         self._limit_cache = None
 
-    def _submit(self):
+    def _submit(self, ib=None):
         d = self._desc
+        if self._strict:
+            self._draw_ib = ib
+            self._strict_draw_checks()
+        if self._unmodelled:
+            self._report_unmodelled()
         sh = self._shaders
         if sh.vs is not None or sh.ps is not None:
             self._check_shader_draw()
@@ -1204,6 +1248,34 @@ class IDirect3DDevice9(Unknown):
                                % (e.vertex, d.vertex_limit))
         raise D3DError(hr, "the draw failed")
 
+    def _no_stream(self, e):
+        """A draw reading a stream with no vertex buffer: D3D_OK and nothing drawn, as on
+        Windows (Wine device.c test_draw_primitive), with a D3D9EmuWarning (Windows reads
+        whatever its driver reads there)."""
+        notice(self, ("no stream", e.args[0]), "a draw reads stream %d, which has no vertex buffer "
+               "(SetStreamSource): D3D_OK, as on Windows, and nothing is drawn" % e.args[0])
+        return D3D_OK
+
+    def _report_unmodelled(self):
+        """A draw with render states d3d9emu stores but does not emulate set away from their
+        defaults: a D3D9EmuWarning once per state, D3DERR_NOTAVAILABLE in strict mode."""
+        for state in sorted(self._unmodelled):
+            name = ffi.string(lib.d3d9emu_render_state_name(state)).decode()
+            report(self, ("render state", state), "%s = 0x%X: d3d9emu does not emulate this render state, so "
+                   "the frame may differ from Windows (docs/behaviour.md §14)" % (name, self._rs[state]),
+                   lib.D3DERR_NOTAVAILABLE)
+
+    def _strict_draw_checks(self):
+        """Strict mode: Windows' rules for a draw that the default mode relaxes (§14)."""
+        if not self._in_scene:
+            lenient(self, None, "a draw outside BeginScene / EndScene")
+        for k, src in enumerate(self._streams):
+            if src is not None and getattr(src[0], "_locks", 0):
+                lenient(self, None, "a draw from the vertex buffer on stream %d, which is still locked" % k)
+        ib = self._draw_ib
+        if ib is not None and ib._locks:
+            lenient(self, None, "a draw from an index buffer that is still locked")
+
     def DrawPrimitive(self, PrimitiveType, StartVertex, PrimitiveCount):
         self._check_alive()
         if not (type(PrimitiveType) is int and type(StartVertex) is int and type(PrimitiveCount) is int):
@@ -1211,7 +1283,10 @@ class IDirect3DDevice9(Unknown):
             StartVertex, PrimitiveCount = to_uint(StartVertex, "StartVertex"), to_uint(PrimitiveCount, "PrimitiveCount")
         n = self._vertex_count(PrimitiveType, PrimitiveCount)   # refuses negative counts
         with self._lock:               # the bindings read and the draw, atomic against other threads
-            limit = self._vertex_limit()
+            try:
+                limit = self._vertex_limit()
+            except _NoStream as e:
+                return self._no_stream(e)
             if PrimitiveCount == 0:
                 return D3D_OK
             if StartVertex < 0 or StartVertex + n > limit:
@@ -1246,10 +1321,16 @@ class IDirect3DDevice9(Unknown):
         with self._lock:           # the bindings read and the draw, atomic against other threads
             limit = self._limit_cache
             if limit is None:
-                limit = self._vertex_limit()
+                try:
+                    limit = self._vertex_limit()
+                except _NoStream as e:
+                    return self._no_stream(e)
             ib = self._indices
             if ib is None:
-                raise invalid_call("DrawIndexedPrimitive with no index buffer set (SetIndices)")
+                # D3D_OK on Windows with a declaration set (Wine device.c test_draw_primitive)
+                notice(self, "no indices", "DrawIndexedPrimitive with no index buffer set (SetIndices): "
+                       "D3D_OK, as on Windows, and nothing is drawn")
+                return D3D_OK
             if ib._refs <= 0:
                 raise invalid_call("use of a released IDirect3DIndexBuffer9")
             if primCount == 0 or NumVertices == 0:
@@ -1265,7 +1346,7 @@ class IDirect3DDevice9(Unknown):
             d.index_size = isize
             d.indices = ib._cptr + startIndex * isize
             d.vertex_limit = limit
-            return self._submit()
+            return self._submit(ib)
 
     def _user_stream(self, data, stride):
         """The user memory of an UP draw, checked (stride already a Python int)."""
@@ -1281,10 +1362,15 @@ class IDirect3DDevice9(Unknown):
         bound to the user's memory."""
         with self._lock:
             self._bind_stream(0, user, 0, stride)
+            # Afterwards stream 0 has no buffer, offset 0 and stride 0; a failed draw leaves
+            # the UP stride (Wine device.c test_draw_primitive, values from Windows).
+            kept = stride
             try:
-                return draw()
+                hr = draw()
+                kept = 0
+                return hr
             finally:
-                self._bind_stream(0, None, 0, 0)
+                self._bind_stream(0, None, 0, kept)
 
     def DrawPrimitiveUP(self, PrimitiveType, PrimitiveCount, pVertexStreamZeroData, VertexStreamZeroStride):
         self._check_alive()
@@ -1312,7 +1398,10 @@ class IDirect3DDevice9(Unknown):
         user = self._user_stream(pVertexStreamZeroData, stride)
 
         def draw():
-            limit = self._vertex_limit()
+            try:
+                limit = self._vertex_limit()
+            except _NoStream as e:
+                return self._no_stream(e)
             if PrimitiveCount == 0 or NumVertices == 0:
                 return D3D_OK
             d = self._desc
@@ -1376,7 +1465,11 @@ class IDirect3DDevice9(Unknown):
             return self._process_vertices(SrcStartIndex, VertexCount, bool(clip))
 
     def _process_vertices(self, SrcStartIndex, VertexCount, clip):
-        limit = self._vertex_limit()
+        try:
+            limit = self._vertex_limit()
+        except _NoStream as e:
+            raise invalid_call("stream %d, read by the vertex declaration, has no vertex buffer "
+                               "(SetStreamSource)" % e.args[0]) from None
         if self._shaders.vs is not None:
             self._check_shader_draw(pixel=False)
         if SrcStartIndex < 0 or VertexCount < 0 or SrcStartIndex + VertexCount > limit:

@@ -710,7 +710,7 @@ def _known_frame(dev):
     pp = dev._pp
     if getattr(dev, "_sb_recording", None) is not None:
         dev.EndStateBlock()            # a batch may end while recording a state block
-    dev.set_options(force_generic=False, simd=True)
+    dev.set_options(force_generic=False, simd=True, strict=False)   # the known frame: the default mode
     dev.Reset(L.D3DPRESENT_PARAMETERS.from_buffer_copy(pp))
     dev.SetVertexShader(None)
     dev.SetPixelShader(None)

@@ -19,7 +19,8 @@ class Comparison:
     def as_dict(self):
         keys = ["name", "coverage_mismatches", "coverage_vs_ulp", "covered_pixels", "max_error", "mean_error",
                 "differing_share", "psnr", "worst", "depth_max_lsb", "tolerance", "note",
-                "hal_seconds", "ref_seconds", "counter_mismatches", "counter_vs_ulp", "moved_primitives", "color_vs_flips"]
+                "hal_seconds", "ref_seconds", "counter_mismatches", "counter_vs_ulp", "moved_primitives", "color_vs_flips",
+                "stencil_mismatches"]
         return {k: getattr(self, k, None) for k in keys}
 
     @property
@@ -32,7 +33,8 @@ class Comparison:
         colours = self.max_channel_error <= self.tolerance
         if self.tolerance <= 1:
             colours = colours and self.differing_share <= MAX_DIFFERING
-        return self.coverage_mismatches == 0 and not self.counter_mismatches and colours
+        return (self.coverage_mismatches == 0 and not self.counter_mismatches and colours
+                and not getattr(self, "stencil_mismatches", 0))
 
 
 def color_metrics(a, b, channels=4):
@@ -128,6 +130,9 @@ def compare_scene(scene, generic=False, images=False):
         m["max_error"] = [0] * channels
     for k, v in m.items():
         setattr(c, k, v)
+    # the stencil (the low byte of D24S8) must match exactly
+    c.stencil_mismatches = (int(((hal.depth ^ ref.depth) & 0xFF).astype(bool).sum())
+                            if scene.depth == lib.D3DFMT_D24S8 and hal.depth is not None else 0)
     # Both devices count the same things: primitives assembled, clipped, rasterized, fragments.
     # Where the vertex shader's float32 positions differ (moved primitives), the fragment
     # count may too: that difference is reported apart, as counter_vs_ulp.

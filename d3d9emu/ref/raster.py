@@ -85,16 +85,19 @@ class Fragments:
     draw samples textures (state.needs_quads): (m, 4, k) the varyings at the four pixels of
     each fragment's 2x2 quad, (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1) with
     x0 = x & ~1, y0 = y & ~1 - a triangle's plane extended past its edges (helper pixels);
-    for lines and points every corner holds the fragment's own varyings (no derivatives)."""
+    for lines and points every corner holds the fragment's own varyings (no derivatives).
+    ``ccw``, for triangles: whether each fragment's triangle is counter-clockwise on screen
+    (bool; None: all clockwise, as lines and points are - two-sided stencil reads it)."""
 
-    __slots__ = ("x", "y", "z", "vary", "quad")
+    __slots__ = ("x", "y", "z", "vary", "quad", "ccw")
 
-    def __init__(self, x, y, z, vary, quad=None):
-        self.x, self.y, self.z, self.vary, self.quad = x, y, z, vary, quad
+    def __init__(self, x, y, z, vary, quad=None, ccw=None):
+        self.x, self.y, self.z, self.vary, self.quad, self.ccw = x, y, z, vary, quad, ccw
 
     def select(self, keep):
         return Fragments(self.x[keep], self.y[keep], self.z[keep], self.vary[keep],
-                         None if self.quad is None else self.quad[keep])
+                         None if self.quad is None else self.quad[keep],
+                         None if self.ccw is None else self.ccw[keep])
 
     def __len__(self):
         return len(self.x)
@@ -216,8 +219,10 @@ def triangle_fragments(state, batch):
     X = np.array([[snap(p.sx) for p in c] for c in batch.corners], np.int64)
     Y = np.array([[snap(p.sy) for p in c] for c in batch.corners], np.int64)
     corners = [list(c) for c in batch.corners]
+    ccw = np.zeros(len(corners), bool)
     for t, c in enumerate(corners):                  # walk every triangle clockwise
         if (X[t, 1] - X[t, 0]) * (Y[t, 2] - Y[t, 0]) - (X[t, 2] - X[t, 0]) * (Y[t, 1] - Y[t, 0]) < 0:
+            ccw[t] = True
             corners[t] = [c[0], c[2], c[1]]
             X[t] = X[t, [0, 2, 1]]
             Y[t] = Y[t, [0, 2, 1]]
@@ -241,7 +246,7 @@ def triangle_fragments(state, batch):
                         cols = batch.columns
                         vary[:, cols] = provoking[tri][:, cols]
                 quad = _quad_varyings(X, Y, tri, i, j, values[tri], rhw[tri], vary) if needs_quads else None
-            yield Fragments(i, j, z, vary, quad)
+            yield Fragments(i, j, z, vary, quad, ccw[tri])
     return fragments(), int(boxed.sum())
 
 

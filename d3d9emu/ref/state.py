@@ -71,7 +71,15 @@ def normal_matrix(wv):
     """Inverse transpose of the upper 3x3 of World x View: normals to camera space (docs/behaviour.md §1.3).
 
     Written with cofactors, inverse-transpose = cofactor matrix / determinant. A singular
-    matrix (determinant exactly 0, or not finite) gives the identity, as DXVK does."""
+    matrix (determinant exactly 0, or not finite) gives the identity, as DXVK does. A
+    non-affine World x View (last column not (0, 0, 0, 1)) takes the upper 3x3 of the full
+    4x4 inverse transpose, which can send normals to zero (Wine visual.c lighting_test: "Lit
+    quad with non-affine matrix" is black on Windows)."""
+    if wv[0, 3] != 0.0 or wv[1, 3] != 0.0 or wv[2, 3] != 0.0 or wv[3, 3] != 1.0:
+        det = np.linalg.det(wv)
+        if det == 0.0 or not np.isfinite(det):
+            return np.eye(3)
+        return np.linalg.inv(wv).T[:3, :3].copy()
     m = wv[:3, :3]
     cof = np.empty((3, 3), np.float64)
     for i in range(3):
@@ -109,6 +117,12 @@ class DrawState:
         self.vx, self.vy = float(vp.X), float(vp.Y)
         self.vw, self.vh = float(vp.Width), float(vp.Height)
         self.minz, self.maxz = float(vp.MinZ), float(vp.MaxZ)     # float32 values
+        if not self.maxz > self.minz:
+            # MaxZ <= MinZ draws as MaxZ = MinZ + 0.001, in float32 (DXVK SetViewport; §1.5)
+            self.maxz = float(np.float32(vp.MinZ) + np.float32(0.001))
+        # pre-transformed z outside [0, 1] is clipped only with a depth test (Wine visual.c
+        # zenable_test: ZENABLE FALSE, or no depth surface, draws it; docs/behaviour.md §6.5)
+        self.pt_zclip = rs[lib.D3DRS_ZENABLE] != lib.D3DZB_FALSE and device._depth is not None
         gb = GUARD_BAND
         self.gb_xlo = (-gb - self.vx) * 2.0 / self.vw - 1.0
         self.gb_xhi = (gb - self.vx) * 2.0 / self.vw - 1.0
@@ -156,6 +170,17 @@ class DrawState:
         self.ztest = rs[lib.D3DRS_ZENABLE] != lib.D3DZB_FALSE and depth is not None
         self.zwrite = self.ztest and rs[lib.D3DRS_ZWRITEENABLE] != 0
         self.zfunc = rs[lib.D3DRS_ZFUNC]
+        # stencil (docs/behaviour.md §2.10): D24S8 is the format with a stencil
+        self.stencil = rs[lib.D3DRS_STENCILENABLE] != 0 and depth is not None and depth.format == lib.D3DFMT_D24S8
+        self.two_sided = rs[lib.D3DRS_TWOSIDEDSTENCILMODE] != 0
+        self.stencil_ref = rs[lib.D3DRS_STENCILREF] & 0xFF
+        self.stencil_mask = rs[lib.D3DRS_STENCILMASK] & 0xFF
+        self.stencil_wmask = rs[lib.D3DRS_STENCILWRITEMASK] & 0xFF
+        # (func, fail, zfail, pass) for clockwise triangles, then counter-clockwise ones
+        self.stencil_faces = ((rs[lib.D3DRS_STENCILFUNC], rs[lib.D3DRS_STENCILFAIL],
+                               rs[lib.D3DRS_STENCILZFAIL], rs[lib.D3DRS_STENCILPASS]),
+                              (rs[lib.D3DRS_CCW_STENCILFUNC], rs[lib.D3DRS_CCW_STENCILFAIL],
+                               rs[lib.D3DRS_CCW_STENCILZFAIL], rs[lib.D3DRS_CCW_STENCILPASS]))
         self.alphatest = rs[lib.D3DRS_ALPHATESTENABLE] != 0
         self.alphafunc = rs[lib.D3DRS_ALPHAFUNC]
         self.alpharef = rs[lib.D3DRS_ALPHAREF] & 0xFF

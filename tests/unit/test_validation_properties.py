@@ -121,4 +121,7 @@ def test_draw_indexed_primitive_up_accepts_what_the_model_accepts(dev, ptype, co
     else:
         with pytest.raises(D3DError):
             dev.DrawIndexedPrimitiveUP(ptype, 0, nverts, tcount, idx, D3DFMT_INDEX16, verts, 20)
-    assert dev.GetStreamSource(0) == (None, 0, 0)
+    # afterwards stream 0 has no buffer and offset 0; a draw that failed once stream 0 was
+    # bound leaves the UP stride, as Windows does (docs/behaviour.md §7.2)
+    vb, offset, stride = dev.GetStreamSource(0)
+    assert (vb, offset) == (None, 0) and stride in ((0,) if ok else (0, 20))
