@@ -4809,8 +4809,8 @@ def D3DXCreateTextureFromFileEx(pDevice: IDirect3DDevice9 | None, pSrcFile: str,
     """D3D9: HRESULT D3DXCreateTextureFromFileEx(LPDIRECT3DDEVICE9 pDevice, LPCSTR pSrcFile, UINT Width, UINT Height, UINT MipLevels, DWORD Usage, D3DFORMAT Format, D3DPOOL Pool, DWORD Filter, DWORD MipFilter, D3DCOLOR ColorKey, D3DXIMAGE_INFO* pSrcInfo, PALETTEENTRY* pPalette, [out] LPDIRECT3DTEXTURE9* ppTexture)
     Python: D3DXCreateTextureFromFileEx(pDevice, pSrcFile, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo, pPalette) -> IDirect3DTexture9
     
-    -> IDirect3DTexture9. pSrcInfo, when a D3DXIMAGE_INFO, is filled with the file's
-    description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
+    -> IDirect3DTexture9. pSrcInfo, a D3DXIMAGE_INFO (None or 0: NULL), is filled with the
+    file's description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
     ...
 
 def D3DXCreateTextureFromFileInMemory(pDevice: IDirect3DDevice9 | None, pSrcData: Any, SrcDataSize: int) -> IDirect3DTexture9:

@@ -446,8 +446,8 @@ def D3DXCreateTextureFromFile(pDevice, pSrcFile):
 
 def D3DXCreateTextureFromFileEx(pDevice, pSrcFile, Width, Height, MipLevels, Usage, Format, Pool, Filter,
                                 MipFilter, ColorKey, pSrcInfo=None, pPalette=None):
-    """-> IDirect3DTexture9. pSrcInfo, when a D3DXIMAGE_INFO, is filled with the file's
-    description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
+    """-> IDirect3DTexture9. pSrcInfo, a D3DXIMAGE_INFO (None or 0: NULL), is filled with the
+    file's description (D3DX's out-parameter); pPalette is ignored (no palettised formats)."""
     _creation_args(pDevice, Width, Height, MipLevels, Usage, Format, Pool, Filter, MipFilter, ColorKey, pSrcInfo,
                    False, "D3DXCreateTextureFromFileEx")
     data = _read_file(pSrcFile)
