@@ -2,6 +2,8 @@
 it records on Windows), the fixed-function stage cascade with D3DTA_TEXTURE, texture
 coordinates (TEXCOORDINDEX, texture transforms, projection) and the shader texture
 instructions (texld / texldp / texldb / texldl / texldd / dsx / dsy)."""
+import warnings
+
 import numpy as np
 import pytest
 
@@ -117,7 +119,10 @@ def test_every_colour_op_with_a_texture(make_device, op, want):
     dev.SetTextureStageState(0, D3DTSS_COLORARG0, D3DTA_TFACTOR)
     dev.SetTextureStageState(0, D3DTSS_ALPHAOP, D3DTOP_SELECTARG1)
     dev.SetTextureStageState(0, D3DTSS_ALPHAARG1, D3DTA_DIFFUSE)
-    img = draw_tl(dev, tl_quad(4, 4, D))
+    with warnings.catch_warnings():
+        if op != D3DTOP_SELECTARG2:           # the texture cascade runs and honours TEXTUREFACTOR: no report
+            warnings.simplefilter("error", D3D9EmuWarning)
+        img = draw_tl(dev, tl_quad(4, 4, D))
     alpha = want[3] if op == D3DTOP_DOTPRODUCT3 else d[3]      # DOTPRODUCT3 writes alpha too
     expect = list(q8(want[:3])) + [q8(alpha)]
     assert np.abs(img[1, 2].astype(int) - expect).max() <= 1, (img[1, 2], expect)
