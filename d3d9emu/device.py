@@ -28,7 +28,7 @@ from .hresult import D3DError, invalid_call
 from .ref import RefBackend
 from .resource import Unknown
 from .shader.objects import IDirect3DPixelShader9, IDirect3DVertexShader9, ShaderBindings, create_shader
-from .samplers import SamplerBindings, check_hal_draw, program_samples_textures, sampling_reason
+from .samplers import SamplerBindings, check_hal_draw, program_samples_textures
 from .texstages import TextureStages
 from . import texture_groups  # noqa: F401  (registers the texture state-block groups)
 from .surface import DEPTH_FORMATS, RENDER_TARGET_FORMATS, IDirect3DSurface9, format_name
@@ -1259,10 +1259,10 @@ class IDirect3DDevice9(Unknown):
     def _report_unmodelled(self):
         """A draw with render states d3d9emu stores but does not emulate set away from their
         defaults: a D3D9EmuWarning once per state, D3DERR_NOTAVAILABLE in strict mode."""
+        emulated = self._backend.emulated_states() if self._backend is not None else ()
         for state in sorted(self._unmodelled):
-            if state == lib.D3DRS_TEXTUREFACTOR and self._backend is not None and self._shaders.ps is None \
-                    and sampling_reason(self) is not None:
-                continue              # the reference device's texture cascade reads it (ref/texstage.py)
+            if state in emulated:
+                continue
             name = ffi.string(lib.d3d9emu_render_state_name(state)).decode()
             report(self, ("render state", state), "%s = 0x%X: d3d9emu does not emulate this render state, so "
                    "the frame may differ from Windows (docs/behaviour.md §14)" % (name, self._rs[state]),

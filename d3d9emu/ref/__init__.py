@@ -53,6 +53,17 @@ class RefBackend:
         #: triangles_rasterized, fragments (reaching the depth test)
         self.stats = pipeline.new_stats()
 
+    def emulated_states(self):
+        """Render states the render-state table marks as not emulated that the next draw on
+        this device does honour: D3DRS_TEXTUREFACTOR when the fixed-function texture cascade
+        runs (texstage.py reads it; no pixel shader and a stage reads its bound texture)."""
+        from .._ffi import lib
+        from ..samplers import sampling_reason
+        dev = self.device
+        if dev._shaders.ps is None and sampling_reason(dev) is not None:
+            return (lib.D3DRS_TEXTUREFACTOR,)
+        return ()
+
     def draw(self, desc):
         """Draw desc (cffi ``struct d3d9emu_draw *``). Returns an HRESULT; on an index outside
         the vertex buffers, fills the device's error record and draws nothing. The counters
